@@ -45,6 +45,7 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
   BlockMatrix block(count, count);
   BlockVector residual(count);
   double previous_norm = INFINITY;
+  bool solved = false;
   for (int iteration = 0; iteration <= settings_.max_iterations; ++iteration) {
     const Vector6 strain_increment = basis.transpose() * increment;
     const UpdateReport report =
@@ -59,7 +60,10 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
       return false;
     }
     outcome.region = report.region;
-    if (count == 0) break;
+    if (count == 0) {
+      solved = true;
+      break;
+    }
     const Vector6 stress_in_basis = basis * after.stress;
     double norm = 0.0;
     for (int k = 0; k < count; ++k) {
@@ -71,12 +75,15 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
     const bool converged = norm <= settings_.residual_tolerance;
     if (norm <= 1e-3 * settings_.residual_tolerance || (converged && norm > 0.1 * previous_norm)) {
       outcome.residual = std::max(outcome.residual, norm);
+      solved = true;
       break;
     }
     if (iteration == settings_.max_iterations) {
       outcome.failure = "the mixed-control Newton iteration did not reach its tolerance";
-      if (!converged) return false;
-      outcome.residual = std::max(outcome.residual, norm);
+      if (converged) {
+        outcome.residual = std::max(outcome.residual, norm);
+        solved = true;
+      }
       break;
     }
     previous_norm = norm;
@@ -92,10 +99,19 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
     const BlockVector correction = decomposition.solve(residual);
     if (!correction.allFinite()) {
       outcome.failure = "the stress-controlled block of the tangent is singular";
-      return false;
+      break;
     }
     for (int k = 0; k < count; ++k) increment(stress_index[k]) -= correction(k);
   }
+  // At a softening peak the residual of the one stress-controlled component has a kink (elastic
+  // slope on one side, softening on the other) and Newton can cycle between the two branches
+  // for ever; a bracketed root search finds the root Newton misses.
+  if (!solved && count == 1 &&
+      !bracketed_solve(point.material, basis, stress_index[0], target, context, increment, after,
+                       outcome)) {
+    return false;
+  }
+  if (!solved && count != 1) return false;
   if (fraction > 0.0) {
     for (int k = 0; k < count; ++k) {
       predicted_(stress_index[k]) = increment(stress_index[k]) / fraction;
@@ -106,6 +122,80 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
   point.time += time_increment;
   outcome.time_increment = time_increment;
   return true;
+}
+
+bool MixedControlStepper::bracketed_solve(const MaterialState& start, const Matrix6& basis,
+                                          int index, const Vector6& target,
+                                          const StepContext& context, Vector6& increment,
+                                          MaterialState& after, StepOutcome& outcome) const {
+  const double scale = std::max(std::abs(target(index)), stress_scale_);
+  bool usable = true;
+  auto residual_at = [&](double value) {
+    Vector6 trial = increment;
+    trial(index) = value;
+    const Vector6 strain_increment = basis.transpose() * trial;
+    const UpdateReport report = model_.update(start, strain_increment, context, after, nullptr);
+    ++outcome.iterations;
+    usable = report.converged && finite(after);
+    return (basis.row(index).dot(after.stress) - target(index)) / scale;
+  };
+  // Expand outwards from the Newton start on both sides until the residual changes sign; the
+  // step grows from a fraction of the prescribed strain increment.
+  const double guess = increment(index);
+  double low = guess, low_residual = residual_at(low);
+  if (!usable) return false;
+  double reach = 1e-3 * std::max(increment.norm(), 1e-14);
+  double high = low, high_residual = low_residual;
+  bool bracketed = std::abs(low_residual) <= settings_.residual_tolerance;
+  for (int expansion = 0; expansion < 60 && !bracketed; ++expansion, reach *= 2.0) {
+    for (double direction : {1.0, -1.0}) {
+      const double trial = guess + direction * reach;
+      const double value = residual_at(trial);
+      if (!usable) continue;
+      if ((value > 0.0) != (low_residual > 0.0)) {
+        high = trial;
+        high_residual = value;
+        bracketed = true;
+        break;
+      }
+    }
+  }
+  if (!bracketed) {
+    outcome.failure =
+        "the stress-controlled component has no root near the prediction (Newton cycled and no "
+        "sign change was found): no state holds the prescribed stress at this strain";
+    return false;
+  }
+  // Bisection: about 50 halvings reach the tolerance from any bracket, and it cannot cycle.
+  double best = low, best_residual = low_residual;
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    if (std::abs(best_residual) <= settings_.residual_tolerance) break;
+    const double middle = 0.5 * (low + high);
+    if (middle == low || middle == high) break;
+    const double value = residual_at(middle);
+    if (!usable) return false;
+    if (std::abs(value) < std::abs(best_residual)) {
+      best = middle;
+      best_residual = value;
+    }
+    if ((value > 0.0) == (low_residual > 0.0)) {
+      low = middle;
+      low_residual = value;
+    } else {
+      high = middle;
+      high_residual = value;
+    }
+  }
+  (void)high_residual;
+  if (!(std::abs(best_residual) <= settings_.residual_tolerance)) {
+    outcome.failure = "the bracketed search for the stress-controlled strain did not converge";
+    return false;
+  }
+  increment(index) = best;
+  residual_at(best);  // leaves `after` at the accepted root
+  outcome.residual = std::max(outcome.residual, std::abs(best_residual));
+  outcome.failure = "";
+  return usable;
 }
 
 StepOutcome MixedControlStepper::advance(const Segment& segment, int step, PointState& point) {

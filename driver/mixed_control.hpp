@@ -1,8 +1,9 @@
 // Mixed strain/stress control of one material point: each step prescribes the strain-controlled
 // components of a segment's control basis and the values the stress-controlled ones must reach;
 // the unknown strains are found by Newton on the algorithmic tangent's stress-controlled block
-// (T D T^T)_SS. A step the update or the Newton iteration cannot finish is halved, up to
-// max_cutbacks times. Nothing here allocates.
+// (T D T^T)_SS, with a bracketed root search when a single stress-controlled component's Newton
+// cycles at a kink of the response. A step the update or the Newton iteration cannot finish is
+// halved, up to max_cutbacks times. Nothing here allocates.
 #pragma once
 
 #include "driver/loading.hpp"
@@ -47,6 +48,9 @@ class MixedControlStepper {
  private:
   bool substep(const Segment& segment, const Vector6& target, double time_increment,
                double fraction, PointState& point, StepOutcome& outcome);
+  bool bracketed_solve(const MaterialState& start, const Matrix6& basis, int index,
+                       const Vector6& target, const StepContext& context, Vector6& increment,
+                       MaterialState& after, StepOutcome& outcome) const;
 
   const Model& model_;
   StepperSettings settings_;

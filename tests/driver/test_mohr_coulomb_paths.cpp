@@ -88,6 +88,46 @@ TEST_CASE("Mohr-Coulomb drained triaxial peaks equal the closed-form strengths",
   }
 }
 
+// A softening peak reached from the elastic side: the residual of the held lateral stress has a
+// kink there (elastic slope before, softening after) on which Newton alone cycles; the stepper's
+// bracketed search must find the root without cut-back failure. The material is the start point
+// of the calibration test (tests/driver/test_calibration_model.cpp), where this first showed:
+// Newton alone failed at step 295 of 400 at 200 kPa. The peak is the closed-form compression
+// strength with the peak c and phi, met within one strain step's share of the elastic slope.
+TEST_CASE("softening triaxial compression passes the peak with the lateral stress held",
+          "[driver][mohr-coulomb][mixed]") {
+  const double friction = 33.0 * M_PI / 180.0;
+  const std::string text =
+      "[material]\nmodel = \"mohr-coulomb-softening\"\nE = 14.0e6\nnu = 0.3\n"
+      "cohesion = 10.0e3\nfriction_angle = 33.0\ndilation_angle = 10.0\n"
+      "cohesion_residual = 2.0e3\nfriction_angle_residual = 17.0\n"
+      "dilation_angle_residual = 5.0\nsoftening_rate = 25.0\n";
+  for (double confining : {50.0e3, 100.0e3, 200.0e3}) {
+    INFO(confining);
+    Config config = Config::from_string(
+        text + "[test]\ntype = \"triaxial-compression\"\nconfining_stress = " +
+            std::to_string(confining) + "\naxial_strain = 0.05\nsteps = 400\n",
+        "softening.toml");
+    ConfigSection section = config.section("material");
+    ConfigSection integration = config.section_or_empty("integration");
+    const auto model = make_model(section, integration);
+    const TestProgram program = read_test_program(config);
+    config.reject_unknown();
+    const DriveRun run = run_scheme(*model, program);
+    REQUIRE_FALSE(run.failed);
+    const double s = std::sin(friction), c = std::cos(friction);
+    const double strength = (2.0 * confining * s + 2.0 * kCohesion * c) / (1.0 - s);
+    const DriveSummary summary = summarise(run);
+    CHECK(summary.peak_q == Approx(strength).epsilon(5e-3));
+    CHECK(summary.peak_q <= strength * (1.0 + 1e-9));
+    CHECK(summary.residual_q < 0.9 * summary.peak_q);
+    for (const DriveRow& row : run.rows) {
+      const Vector6 stress = components_from_mandel(row.state.stress);
+      CHECK(std::abs(0.5 * (stress(0) + stress(2)) + confining) <= 1e-10 * confining);
+    }
+  }
+}
+
 TEST_CASE("Mohr-Coulomb plane-strain biaxial with psi = 0: sigma_zz intermediate, closed-form peak",
           "[driver][mohr-coulomb]") {
   const double s = std::sin(kFriction), c = std::cos(kFriction);
