@@ -44,6 +44,7 @@ void evaluate_row(const Model& model, const TestProgram& program, const Matrix6&
                   const DriveSettings& settings, double time_increment, DriveRow& row) {
   StepContext context;
   context.time_increment = time_increment;
+  context.suction = row.suction;
   row.yield_f = model.yield_value(row.state, context);
   if (settings.localisation) {
     const Matrix6 tangent = model.continuum_tangent(row.state, context);
@@ -86,7 +87,9 @@ double relative_stress_error(const Vector6& stress, const Vector6& reference, do
 MaterialState initial_state(const Model& model, const TestProgram& program) {
   MaterialState state;
   state.stress = program.initial_stress;
-  const double f = model.yield_value(state, StepContext{});
+  StepContext context;
+  context.suction = program.initial_suction;
+  const double f = model.yield_value(state, context);
   if (!(f <= 1e-10 * program.stress_scale)) {
     std::ostringstream message;
     message.precision(8);
@@ -107,8 +110,10 @@ DriveRun run_scheme(const Model& model, const TestProgram& program, const DriveS
 
   PointState point;
   point.material = initial_state(model, program);
+  point.suction = program.initial_suction;
   DriveRow row;
   row.state = point.material;
+  row.suction = point.suction;
   const double first_step_time =
       program.stages.empty() ? 0.0 : program.stages.front().duration / program.stages.front().steps;
   evaluate_row(model, program, elastic_tangent, settings, first_step_time, row);
@@ -117,7 +122,8 @@ DriveRun run_scheme(const Model& model, const TestProgram& program, const DriveS
   int step_number = 0;
   double segment_start_time = 0.0;
   for (const Stage& stage : program.stages) {
-    const Segment segment = begin_segment(stage, point.strain, point.material.stress);
+    const Segment segment =
+        begin_segment(stage, point.strain, point.material.stress, point.suction);
     stepper.reset_prediction();
     for (int step = 1; step <= segment.steps; ++step) {
       const PointState before = point;
@@ -140,6 +146,7 @@ DriveRun run_scheme(const Model& model, const TestProgram& program, const DriveS
       row.time = point.time;
       row.strain = point.strain;
       row.state = point.material;
+      row.suction = point.suction;
       row.d2W = second_order_work(point.material.stress - before.material.stress,
                                   point.strain - before.strain);
       row.region = outcome.region;
@@ -157,7 +164,6 @@ DriveRun run_scheme(const Model& model, const TestProgram& program, const DriveS
 
 void write_csv(std::ostream& out, const Model& model, const TestProgram& program,
                const DriveRun& run, const ReferenceComparison* comparison) {
-  (void)program;
   std::string line = "step,time";
   for (const char* c : kComponents) line += std::string(",eps_") + c;
   for (const char* c : kComponents) line += std::string(",sig_") + c;
@@ -172,7 +178,9 @@ void write_csv(std::ostream& out, const Model& model, const TestProgram& program
     }
     line += ",err_sig";
   }
-  line += ",region,cutbacks\n";
+  line += ",region,cutbacks";
+  if (program.has_suction()) line += ",suction";
+  line += '\n';
   out << line;
   for (std::size_t r = 0; r < run.rows.size(); ++r) {
     const DriveRow& row = run.rows[r];
@@ -216,6 +224,7 @@ void write_csv(std::ostream& out, const Model& model, const TestProgram& program
     line += region_name(row.region);
     line += ',';
     line += std::to_string(row.cutbacks);
+    if (program.has_suction()) line += ',', append_number(line, row.suction);
     line += '\n';
     out << line;
   }

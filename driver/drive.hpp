@@ -20,6 +20,7 @@ struct DriveRow {
   double time = 0.0;
   Vector6 strain = Vector6::Zero();  // Mandel
   MaterialState state;
+  double suction = 0.0;  // Pa
   double yield_f = 0.0;
   double detQ_min = 1.0;
   double detQ_angle = 0.0;

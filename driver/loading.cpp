@@ -45,17 +45,19 @@ const char* kComponents[6] = {"xx", "yy", "zz", "yz", "xz", "xy"};
 
 // Row segments of a table file: columns `time` and, per component, eps_<c> or sig_<c> (tensor
 // components, tension positive). Row 0 is the start; each later row ends a segment of
-// `steps_per_row` steps.
+// `steps_per_row` steps. An optional `suction` column (Pa) gives the suction at each row;
+// without it the suction stays `default_suction`.
 std::vector<Stage> read_table(const std::string& path, int steps_per_row, Vector6& first_row,
-                              std::array<Control, 6>& control) {
+                              double& first_suction, std::array<Control, 6>& control,
+                              double default_suction) {
   std::vector<Stage> stages;
   try {
-    io::CSVReader<13, io::trim_chars<' ', '\t'>, io::no_quote_escape<','>, io::throw_on_overflow,
+    io::CSVReader<14, io::trim_chars<' ', '\t'>, io::no_quote_escape<','>, io::throw_on_overflow,
                   io::single_and_empty_line_comment<'#'>>
         reader(path);
     reader.read_header(io::ignore_missing_column, "time", "eps_xx", "eps_yy", "eps_zz", "eps_yz",
                        "eps_xz", "eps_xy", "sig_xx", "sig_yy", "sig_zz", "sig_yz", "sig_xz",
-                       "sig_xy");
+                       "sig_xy", "suction");
     const std::string header_at = path + ":1";
     if (!reader.has_column("time")) {
       throw InputError(header_at + ": table: expected a column named time; found none");
@@ -74,11 +76,14 @@ std::vector<Stage> read_table(const std::string& path, int steps_per_row, Vector
       }
       control[i] = stress ? Control::stress : Control::strain;
     }
+    const bool has_suction = reader.has_column("suction");
     double time = 0.0, previous_time = 0.0;
     double values[12];
+    double suction = 0.0;
     int row = 0;
     while (reader.read_row(time, values[0], values[1], values[2], values[3], values[4], values[5],
-                           values[6], values[7], values[8], values[9], values[10], values[11])) {
+                           values[6], values[7], values[8], values[9], values[10], values[11],
+                           suction)) {
       const std::string at = path + ":" + std::to_string(reader.get_file_line());
       Vector6 components;
       for (int i = 0; i < 6; ++i) {
@@ -89,9 +94,16 @@ std::vector<Stage> read_table(const std::string& path, int steps_per_row, Vector
           throw InputError(at + ": table: expected finite numbers; found a non-finite value");
         }
       }
+      if (!has_suction) suction = default_suction;
+      if (!(suction >= 0.0)) {
+        std::ostringstream message;
+        message << at << ": table: expected a suction >= 0 Pa; found " << suction;
+        throw InputError(message.str());
+      }
       const Vector6 mandel = mandel_from_components(components);
       if (row == 0) {
         first_row = mandel;
+        first_suction = suction;
       } else {
         if (!(time > previous_time)) {
           std::ostringstream message;
@@ -105,6 +117,7 @@ std::vector<Stage> read_table(const std::string& path, int steps_per_row, Vector
         stage.duration = time - previous_time;
         stage.table_control = control;
         stage.table_end = mandel;
+        stage.suction = suction;
         stage.origin = at;
         stages.push_back(stage);
       }
@@ -126,8 +139,10 @@ std::vector<Stage> read_table(const std::string& path, int steps_per_row, Vector
 }
 
 // The keys of one stage (a [[stage]] table, or [test] for a single-stage program).
+// `suction` is the suction before the stage (kept when the stage names none).
 std::vector<Stage> read_stage(ConfigSection& section, bool in_sequence, Vector6& table_first_row,
-                              std::array<Control, 6>& table_control, bool& has_table) {
+                              double& table_first_suction, std::array<Control, 6>& table_control,
+                              bool& has_table, double suction) {
   Stage stage;
   stage.type = read_type(section);
   stage.origin = section.name();
@@ -135,7 +150,12 @@ std::vector<Stage> read_stage(ConfigSection& section, bool in_sequence, Vector6&
     const std::string path = section.file_path("file");
     const int steps_per_row = static_cast<int>(section.integer_or("steps_per_row", 1, 1, 10000000));
     has_table = true;
-    return read_table(path, steps_per_row, table_first_row, table_control);
+    if (section.has("suction")) {
+      section.fail("suction",
+                   "a table gives its suction in a column named suction; remove it here");
+    }
+    return read_table(path, steps_per_row, table_first_row, table_first_suction, table_control,
+                      suction);
   }
   const Range target_range = in_sequence ? Range::any() : Range::positive();
   if (stage.type == TestType::true_triaxial) {
@@ -146,6 +166,8 @@ std::vector<Stage> read_stage(ConfigSection& section, bool in_sequence, Vector6&
   }
   stage.steps = static_cast<int>(section.integer("steps", 1, 100000000));
   stage.duration = section.number_or("duration", 1.0, Range::positive());
+  stage.suction =
+      in_sequence ? section.number_or("suction", suction, Range::non_negative()) : suction;
   return {stage};
 }
 
@@ -166,6 +188,14 @@ int Segment::stress_controlled() const {
   int count = 0;
   for (Control kind : control) count += kind == Control::stress;
   return count;
+}
+
+bool TestProgram::has_suction() const {
+  if (initial_suction != 0.0) return true;
+  for (const auto& stage : stages) {
+    if (stage.suction != 0.0) return true;
+  }
+  return false;
 }
 
 int TestProgram::total_steps() const {
@@ -204,8 +234,11 @@ Matrix6 true_triaxial_basis(double lode) {
   return basis;
 }
 
-Segment begin_segment(const Stage& stage, const Vector6& strain, const Vector6& stress) {
+Segment begin_segment(const Stage& stage, const Vector6& strain, const Vector6& stress,
+                      double suction) {
   Segment segment;
+  segment.suction_start = suction;
+  segment.suction_end = stage.suction;
   segment.stage = &stage;
   segment.steps = stage.steps;
   segment.duration = stage.duration;
@@ -280,23 +313,32 @@ TestProgram read_test_program(Config& config) {
   ConfigSection test = config.section_or_empty("test");
   std::vector<ConfigSection> stage_sections = config.section_array("stage");
   Vector6 table_first_row = Vector6::Zero();
+  double table_first_suction = 0.0;
   std::array<Control, 6> table_control{};
+  // Suction of the start (and of a single-stage test): constant unless stages or a table's
+  // suction column change it.
+  const double suction = test.number_or("suction", 0.0, Range::non_negative());
+  program.initial_suction = suction;
   bool has_table = false;
   TestType first_type;
   if (stage_sections.empty()) {
     // Reported by the caller after unknown keys, which are the likelier mistake.
     if (!config.has_section("test")) return program;
-    program.stages = read_stage(test, false, table_first_row, table_control, has_table);
+    program.stages = read_stage(test, false, table_first_row, table_first_suction, table_control,
+                                has_table, suction);
     first_type = program.stages.front().type;
     program.name = test_type_name(first_type);
   } else {
     if (test.has("type")) {
       test.fail("type", "with [[stage]] tables the test type goes in each stage; remove it here");
     }
+    double stage_suction = suction;
     for (std::size_t i = 0; i < stage_sections.size(); ++i) {
       bool stage_table = false;
       std::vector<Stage> stages =
-          read_stage(stage_sections[i], true, table_first_row, table_control, stage_table);
+          read_stage(stage_sections[i], true, table_first_row, table_first_suction, table_control,
+                     stage_table, stage_suction);
+      if (!stages.empty()) stage_suction = stages.back().suction;
       if (i == 0) has_table = stage_table;
       program.stages.insert(program.stages.end(), stages.begin(), stages.end());
     }
@@ -335,6 +377,12 @@ TestProgram read_test_program(Config& config) {
   if (has_table) {
     for (int i = 0; i < 6; ++i) {
       if (table_control[i] == Control::stress) program.initial_stress(i) = table_first_row(i);
+    }
+    if (program.stages.front().type == TestType::table) {
+      if (test.has("suction")) {
+        test.fail("suction", "a leading table gives the suction in its first row; remove it here");
+      }
+      program.initial_suction = table_first_suction;
     }
   }
   program.stress_scale = confining;

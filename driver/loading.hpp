@@ -45,6 +45,9 @@ struct Stage {
   // Table row segments: the control of each component and its end value (Mandel, absolute).
   std::array<Control, 6> table_control{};
   Vector6 table_end = Vector6::Zero();
+  // Suction at the end of the stage (Pa, positive), ramped linearly from the previous stage's;
+  // only suction-dependent models see it (StepContext::suction).
+  double suction = 0.0;
   std::string origin;  // "test", "stage[2]" or "file.csv:14", for messages
 };
 
@@ -53,6 +56,7 @@ struct Segment {
   std::array<Control, 6> control{};
   Vector6 start = Vector6::Zero();  // values in the control basis at the segment start
   Vector6 end = Vector6::Zero();    // values at the segment end
+  double suction_start = 0.0, suction_end = 0.0;  // Pa
   int steps = 1;
   double duration = 1.0;
   const Stage* stage = nullptr;
@@ -62,10 +66,12 @@ struct Segment {
 struct TestProgram {
   std::string name;                          // "triaxial-compression", "table", "staged"
   Vector6 initial_stress = Vector6::Zero();  // Mandel, tension positive
+  double initial_suction = 0.0;              // Pa ([test] suction, a table's first row)
   double stress_scale = 1.0;                 // sigma_scale of the error (DESIGN.md §6), Pa
   double lode_for_plots = M_PI / 3.0;        // the Lode angle of the p-q yield lines, radians
   bool plane_strain = false;                 // acoustic tensor over in-plane normals
   std::vector<Stage> stages;
+  bool has_suction() const;  // any stage or the start at non-zero suction
   int total_steps() const;
   double total_time() const;
 };
@@ -80,7 +86,8 @@ void require_stages(const TestProgram& program, const Config& config);
 
 // The segment a stage makes from the current strain and stress (Mandel): held components keep
 // their current value, the driving component ramps to the stage's target.
-Segment begin_segment(const Stage& stage, const Vector6& strain, const Vector6& stress);
+Segment begin_segment(const Stage& stage, const Vector6& strain, const Vector6& stress,
+                      double suction);
 
 // Control basis of the true-triaxial test at a Lode angle: rows are the hydrostatic direction,
 // the unit deviator with that Lode angle (y major compressive, x intermediate, z minor), the

@@ -23,7 +23,7 @@ MixedControlStepper::MixedControlStepper(const Model& model, const StepperSettin
                                          double stress_scale)
     : model_(model), settings_(settings), stress_scale_(stress_scale) {}
 
-bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
+bool MixedControlStepper::substep(const Segment& segment, const Vector6& target, double suction,
                                   double time_increment, double fraction, PointState& point,
                                   StepOutcome& outcome) {
   int stress_index[6];
@@ -40,6 +40,8 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
 
   StepContext context;
   context.time_increment = time_increment;
+  // Backward Euler in the suction as in the strain: the update sees the end-of-step value.
+  context.suction = suction;
   MaterialState after;
   Matrix6 tangent;
   BlockMatrix block(count, count);
@@ -120,6 +122,7 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
   point.material = after;
   point.strain += basis.transpose() * increment;
   point.time += time_increment;
+  point.suction = suction;
   outcome.time_increment = time_increment;
   return true;
 }
@@ -207,8 +210,10 @@ StepOutcome MixedControlStepper::advance(const Segment& segment, int step, Point
     size = std::min(size, 1.0 - done);
     const double position = (step - 1 + done + size) / steps;
     const Vector6 target = segment.start + (segment.end - segment.start) * position;
+    const double suction =
+        segment.suction_start + (segment.suction_end - segment.suction_start) * position;
     const PointState saved = point;
-    if (substep(segment, target, step_time * size, size, point, outcome)) {
+    if (substep(segment, target, suction, step_time * size, size, point, outcome)) {
       done = (done + size >= 1.0 - 1e-14) ? 1.0 : done + size;
       continue;
     }

@@ -21,6 +21,7 @@ struct PointState {
   MaterialState material;
   Vector6 strain = Vector6::Zero();  // Mandel
   double time = 0.0;
+  double suction = 0.0;  // Pa, at the end of the last step
 };
 
 struct StepOutcome {
@@ -46,7 +47,7 @@ class MixedControlStepper {
   void reset_prediction() { predicted_ = Vector6::Zero(); }
 
  private:
-  bool substep(const Segment& segment, const Vector6& target, double time_increment,
+  bool substep(const Segment& segment, const Vector6& target, double suction, double time_increment,
                double fraction, PointState& point, StepOutcome& outcome);
   bool bracketed_solve(const MaterialState& start, const Matrix6& basis, int index,
                        const Vector6& target, const StepContext& context, Vector6& increment,

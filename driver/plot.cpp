@@ -17,13 +17,15 @@ bool gnuplot_available() {
   return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
 }
 
-double yield_q_at(const Model& model, const MaterialState& state, double p, double lode,
-                  double q_max) {
+double yield_q_at(const Model& model, const MaterialState& state, double suction, double p,
+                  double lode, double q_max) {
+  StepContext context;
+  context.suction = suction;
   const Vector6 direction = true_triaxial_basis(lode).row(1).transpose();
   MaterialState probe = state;
   const auto value = [&](double q) {
     probe.stress = -p * identity6() + std::sqrt(2.0 / 3.0) * q * direction;
-    return model.yield_value(probe, StepContext{});
+    return model.yield_value(probe, context);
   };
   if (!(value(0.0) < 0.0) || !(value(q_max) > 0.0)) return -1.0;
   double inside = 0.0, outside = q_max;
@@ -74,8 +76,10 @@ void plot_drive(const std::string& png_path, const Model& model, const TestProgr
     out << "p,q_initial,q_final\n";
     for (int i = 0; i <= samples; ++i) {
       const double p = -0.3 * p_top + 1.3 * p_top * i / samples;
-      const double peak = yield_q_at(model, run.rows.front().state, p, lode, q_limit);
-      const double residual = yield_q_at(model, run.rows.back().state, p, lode, q_limit);
+      const double peak =
+          yield_q_at(model, run.rows.front().state, run.rows.front().suction, p, lode, q_limit);
+      const double residual =
+          yield_q_at(model, run.rows.back().state, run.rows.back().suction, p, lode, q_limit);
       if (peak < 0.0 && residual < 0.0) continue;
       have_lines = true;
       // Comma-separated with a header: the script reads every file with columnheaders.

@@ -19,7 +19,7 @@ void plot_drive(const std::string& png_path, const Model& model, const TestProgr
 // (radians) for the internal variables of `state`: the root of yield_value along the
 // deviatoric ray, found by bisection (generic in the model). Negative when the ray never
 // reaches the surface below q_max.
-double yield_q_at(const Model& model, const MaterialState& state, double p, double lode,
-                  double q_max);
+double yield_q_at(const Model& model, const MaterialState& state, double suction, double p,
+                  double lode, double q_max);
 
 }  // namespace shearband

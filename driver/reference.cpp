@@ -24,6 +24,7 @@ using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
 struct Problem {
   const Model* model = nullptr;
+  StepContext context;  // the test's constant suction
   int internals = 0;
   int surfaces = 0;
   double stress_scale = 1.0;
@@ -59,7 +60,7 @@ bool rates_in_basis(Problem& problem, const MaterialState& state, unsigned activ
   strain_rate = problem.basis.transpose() * rate_in_basis;
   ++problem.evaluations;
   try {
-    problem.model->rates(state, strain_rate, active, StepContext{}, stress_rate, internal_rate);
+    problem.model->rates(state, strain_rate, active, problem.context, stress_rate, internal_rate);
   } catch (const std::exception& error) {
     problem.model_failure = error.what();
     return false;
@@ -178,7 +179,7 @@ double multiplier_indicator(Problem& problem, const MaterialState& state, int in
   Vector6 strain_rate, stress_rate;
   double internal_rate[kMaxInternal] = {0, 0, 0, 0};
   if (!solve_rates(problem, state, reduced, strain_rate, stress_rate, internal_rate)) return 0.0;
-  const StepContext context;
+  const StepContext& context = problem.context;
   double base[kMaxSurfaces], moved[kMaxSurfaces];
   problem.model->surface_values(state, context, base);
   const double speed = std::max(stress_rate.norm(), 1e-300);
@@ -195,7 +196,7 @@ int root_functions_unguarded(N_Vector y, realtype* g, Problem& problem) {
   Vector6 strain;
   unpack(problem, N_VGetArrayPointer(y), state, strain);
   double values[kMaxSurfaces];
-  problem.model->surface_values(state, StepContext{}, values);
+  problem.model->surface_values(state, problem.context, values);
   for (int i = 0; i < problem.surfaces; ++i) {
     g[i] = (problem.active & (1u << i)) ? multiplier_indicator(problem, state, i)
                                         : values[i] / problem.stress_scale;
@@ -233,7 +234,7 @@ unsigned choose_active_set(Problem& problem, const MaterialState& state) {
   // root), or the path would stay that tolerance inside the surface for good. Once on a
   // surface, the model's tolerance decides which others meet it (edges, apex).
   double values[kMaxSurfaces];
-  problem.model->surface_values(state, StepContext{}, values);
+  problem.model->surface_values(state, problem.context, values);
   bool reached = problem.active != 0;
   for (int i = 0; i < problem.surfaces; ++i) {
     reached = reached || values[i] >= -1e-11 * problem.stress_scale;
@@ -247,7 +248,7 @@ unsigned choose_active_set(Problem& problem, const MaterialState& state) {
       active = 0;
       continue;
     }
-    const unsigned next = problem.model->loading_set(state, strain_rate, StepContext{}) & allowed;
+    const unsigned next = problem.model->loading_set(state, strain_rate, problem.context) & allowed;
     if (next == active) return active;
     active = next;
   }
@@ -297,6 +298,7 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
   ReferenceRun run;
   Problem problem;
   problem.model = &model;
+  problem.context.suction = program.initial_suction;
   problem.internals = model.internal_count();
   problem.surfaces = std::min(model.surface_count(), kMaxSurfaces);
   problem.stress_scale = program.stress_scale;
@@ -341,7 +343,7 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
   double segment_start = 0.0;
   const auto record_violation = [&](const MaterialState& sample) {
     double values[kMaxSurfaces];
-    model.surface_values(sample, StepContext{}, values);
+    model.surface_values(sample, problem.context, values);
     // Outside any surface, or off an active one (drift).
     for (int i = 0; i < problem.surfaces; ++i) {
       const double value = (problem.active & (1u << i)) ? std::abs(values[i]) : values[i];
@@ -350,7 +352,7 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
   };
   for (const Stage& stage : program.stages) {
     unpack(problem, y, state, strain);
-    const Segment segment = begin_segment(stage, strain, state.stress);
+    const Segment segment = begin_segment(stage, strain, state.stress, program.initial_suction);
     problem.basis = segment.basis;
     problem.control = segment.control;
     problem.duration = segment.duration;
@@ -420,6 +422,17 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
 
 ReferenceRun run_reference(const Model& model, const TestProgram& program,
                            const MaterialState& initial, double rtol) {
+  for (const Stage& stage : program.stages) {
+    if (stage.suction != program.initial_suction) {
+      // The rate form holds the suction fixed (the suction-rate terms of Eq 6.73 are not in it),
+      // so a wetting or drying path has no reference here.
+      ReferenceRun refused;
+      refused.ok = false;
+      refused.failure = "the reference integrates paths at constant suction only; " + stage.origin +
+                        " changes the suction";
+      return refused;
+    }
+  }
   ReferenceRun run = integrate(model, program, initial, rtol);
   // A run that drifted off its surfaces is not a reference.
   if (run.ok && run.surface_violation > 1e-6) {
