@@ -461,6 +461,7 @@ void Engine<D>::rates(const Fields& fields) {
   if (settings_.gravity != 0.0) {
     for (std::size_t i = 0; i < soil; ++i) acceleration_[i][1] -= settings_.gravity;
   }
+  for (std::size_t i : held_) acceleration_[i].setZero();  // prescribed velocities
 }
 
 template <int D>

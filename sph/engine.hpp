@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <iosfwd>
 #include <vector>
 
 #include "models/model.hpp"
@@ -128,6 +129,15 @@ class Engine {
   // Shepard-interpolated (Eq 3.21) stress and strain at a fixed point (Mandel).
   bool interpolate(const Vec& where, Vector6& stress, Vector6& strain) const;
   long neighbour_rebuilds() const { return search_.rebuilds(); }
+  // Soil particles whose velocity is prescribed: it stays at the value they have when the run
+  // starts (their acceleration is zeroed after every rate evaluation). The boundary area of the
+  // thesis simple shear test moves this way (Eq 3.78).
+  void hold_velocity(const std::vector<std::size_t>& particles) { held_ = particles; }
+  // Checkpoint of the whole dynamic state (particles, walls, integrator history, time, neighbour
+  // lists), binary and bit for bit: an engine built from the same scene and restored continues
+  // exactly as the saved one would have (sph/checkpoint.cpp).
+  void save(std::ostream& out) const;
+  void restore(std::istream& in);
 
  private:
   struct Fields {
@@ -196,6 +206,7 @@ class Engine {
   std::vector<double> rk_sum_density_, rk_sum_internal_;
   std::vector<Vector6> rk_sum_stress_, rk_sum_strain_;
   bool first_step_ = true;
+  std::vector<std::size_t> held_;
 };
 
 extern template class Engine<2>;

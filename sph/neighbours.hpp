@@ -30,6 +30,13 @@ class NeighbourSearch {
   const std::vector<Pair>& soil_pairs() const { return soil_pairs_; }
   const std::vector<Pair>& wall_pairs() const { return wall_pairs_; }
   long rebuilds() const { return rebuilds_; }
+  // The positions of the last build, and a rebuild from saved ones (checkpoints): the lists
+  // then equal those of the saved search, pair for pair and in the same order.
+  const std::vector<Vec>& reference() const { return reference_; }
+  void restore(const std::vector<Vec>& reference, std::size_t soil_count, long rebuilds) {
+    if (!reference.empty()) build(reference, soil_count);
+    rebuilds_ = rebuilds;
+  }
 
  private:
   void build(const std::vector<Vec>& position, std::size_t soil_count);

@@ -19,6 +19,7 @@
 
 #include "models/errors.hpp"
 #include "models/model_factory.hpp"
+#include "sph/element_scenes.hpp"
 #include "sph/engine.hpp"
 #include "sph/output.hpp"
 
@@ -55,7 +56,8 @@ double deviatoric_strain(const Vector6& strain) {
 SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   SceneSpec spec;
   ConfigSection scene = config.section("scene");
-  spec.type_name = scene.choice("type", {"confined-disc", "biaxial", "triaxial"});
+  spec.type_name = scene.choice(
+      "type", {"confined-disc", "biaxial", "triaxial", "simple-shear", "element-test"});
   spec.type = spec.type_name == "confined-disc" ? SceneType::confined_disc
               : spec.type_name == "biaxial"     ? SceneType::biaxial
                                                 : SceneType::triaxial;
@@ -646,6 +648,16 @@ double mohr_coulomb_deviatoric_strength(double lateral_stress, double cohesion,
 }
 
 nlohmann::json run_scene(Config& config, const RunOptions& options) {
+  // The element scenes of chapter 3 live in their own files (sph/element_scenes.hpp).
+  if (config.has_section("scene")) {
+    const std::string type = config.section("scene").text_or("type", "");
+    if (type == "simple-shear") return run_simple_shear(config, options);
+    if (type == "element-test") return run_element_test(config, options);
+  }
+  if (!options.resume.empty()) {
+    throw InputError("sph --resume: checkpoints are written by the simple-shear and element-test "
+                     "scenes only; this scene cannot be resumed yet");
+  }
   std::unique_ptr<Model> model;
   const SceneSpec spec = read_spec(config, model);
   return spec.dimension == 2 ? run<2>(spec, *model, options) : run<3>(spec, *model, options);

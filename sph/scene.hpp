@@ -1,5 +1,7 @@
-// SPH scenes of thesis chapter 4 read from a scene file: the confined disc (§4.3.3), the
-// plane-strain biaxial test (§4.4.1) and the triaxial cylinder (§4.4.2). A scene builds the
+// SPH scenes read from a scene file: the confined disc (§4.3.3), the plane-strain biaxial test
+// (§4.4.1) and the triaxial cylinder (§4.4.2) of thesis chapter 4, and the element scenes of
+// chapter 3, simple shear (§3.5.3-3.5.4) and the Perzyna element test (§3.5.2), in
+// sph/element_scenes.hpp. A scene builds the
 // particles and walls, runs the engine and writes summary.json, history.csv, the VTK frames and
 // the figures into a folder.
 #pragma once
@@ -14,6 +16,9 @@ namespace shearband::sph {
 struct RunOptions {
   std::string directory = "sph-output";
   bool progress = true;  // a progress line on stderr
+  // A folder holding checkpoint.bin from an earlier run of the same scene: continue from it
+  // (simple-shear and element-test scenes; the others refuse).
+  std::string resume;
 };
 
 // Reads every key (InputError on bad input), runs, writes the outputs; returns the summary.

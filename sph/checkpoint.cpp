@@ -1,0 +1,99 @@
+// Engine checkpoints (engine.hpp, save/restore): every array the next step reads, written as raw
+// doubles so that a restored run continues bit for bit. Rates that a step recomputes before use
+// (pair caches, gradients) are not saved; the leap-frog history (the last accelerations, density
+// rates and stress increments) and the neighbour lists' reference positions are.
+#include <istream>
+#include <ostream>
+
+#include "sph/binary_io.hpp"
+#include "sph/engine.hpp"
+
+namespace shearband::sph {
+
+namespace {
+constexpr unsigned long long kEngineMagic = 0x5348424e44535048ULL;  // "SHBNDSPH"
+}
+
+template <int D>
+void Engine<D>::save(std::ostream& out) const {
+  using namespace binary;
+  put(out, kEngineMagic);
+  put(out, D);
+  put(out, time_);
+  put(out, time_step_);
+  put(out, steps_);
+  put(out, internal_work_);
+  put(out, first_step_);
+  put_vector(out, particles_.position);
+  put_vector(out, particles_.velocity);
+  put_vector(out, particles_.displacement);
+  put_vector(out, particles_.mass);
+  put_vector(out, particles_.density);
+  put_vector(out, particles_.state);
+  put_vector(out, particles_.strain);
+  put(out, static_cast<unsigned long long>(walls_.size()));
+  for (const Wall<D>& wall : walls_) {
+    put(out, wall.velocity);
+    put(out, wall.plane);
+    put(out, wall.mass);
+    put(out, wall.reaction);
+  }
+  put_vector(out, last_acceleration_);
+  put_vector(out, last_density_rate_);
+  put_vector(out, last_stress_increment_);
+  put_vector(out, confining_reference_);
+  put_vector(out, held_);
+  put_vector(out, search_.reference());
+  put(out, search_.rebuilds());
+}
+
+template <int D>
+void Engine<D>::restore(std::istream& in) {
+  using namespace binary;
+  unsigned long long magic = 0;
+  get(in, magic);
+  int dimension = 0;
+  get(in, dimension);
+  if (magic != kEngineMagic || dimension != D) {
+    throw InputError("checkpoint: not an SPH engine checkpoint of dimension " + std::to_string(D));
+  }
+  get(in, time_);
+  get(in, time_step_);
+  get(in, steps_);
+  get(in, internal_work_);
+  get(in, first_step_);
+  const unsigned long long count = particles_.size(), soil = particles_.soil_count;
+  get_vector(in, particles_.position, count);
+  get_vector(in, particles_.velocity, count);
+  get_vector(in, particles_.displacement, count);
+  get_vector(in, particles_.mass, count);
+  get_vector(in, particles_.density, count);
+  get_vector(in, particles_.state, count);
+  get_vector(in, particles_.strain, count);
+  unsigned long long walls = 0;
+  get(in, walls);
+  if (walls != walls_.size()) throw InputError("checkpoint: the scene has another set of walls");
+  for (Wall<D>& wall : walls_) {
+    get(in, wall.velocity);
+    get(in, wall.plane);
+    get(in, wall.mass);
+    get(in, wall.reaction);
+  }
+  get_vector(in, last_acceleration_, soil);
+  get_vector(in, last_density_rate_, soil);
+  get_vector(in, last_stress_increment_, soil);
+  get_vector(in, confining_reference_, soil);
+  get_vector(in, held_);
+  std::vector<Vec> reference;
+  get_vector(in, reference);
+  long rebuilds = 0;
+  get(in, rebuilds);
+  search_.restore(reference, particles_.soil_count, rebuilds);
+}
+
+template void Engine<2>::save(std::ostream&) const;
+template void Engine<3>::save(std::ostream&) const;
+template void Engine<2>::restore(std::istream&);
+template void Engine<3>::restore(std::istream&);
+
+}  // namespace shearband::sph

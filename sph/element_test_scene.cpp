@@ -1,0 +1,303 @@
+// The `element-test` scene: thesis §3.5.2, Figs 3.9-3.10, a plane-strain compression of a
+// von Mises Perzyna specimen (Eqs 3.49-3.53) at several loading rates. The specimen of
+// width x height stands on a free-slip base, leans on a free-slip wall at x = 0 (vertically free)
+// and is loaded by a free-slip platen moving down at constant speed; its right side is free
+// (sig_xx = 0). The walls are ghost particles, mirror images of the soil particles near them
+// carrying the mirrored stress (Eq 3.28). Every particle starts with the homogeneous elastic
+// velocity field of the test, v_y = -rate y, v_x = rate nu/(1 - nu) x, so no wave starts at the
+// platen. The axial stress is the platen reaction over the current width (the thesis measures on
+// the top boundary); the reference is the homogeneous solution of
+// verification/pointwise/homogeneous_solutions.hpp under the same true axial strain rate -v / (H0 -
+// v t).
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "models/errors.hpp"
+#include "models/model_factory.hpp"
+#include "models/von_mises_perzyna.hpp"
+#include "sph/element_scenes.hpp"
+#include "sph/output.hpp"
+#include "verification/pointwise/homogeneous_solutions.hpp"
+
+namespace shearband::sph {
+
+namespace {
+struct ElementSpec {
+  PhysicsSettings physics;
+  double width = 0.0, height = 0.0;
+  std::vector<double> strain_rates;  // nominal v / H0 (1/s)
+  double axial_strain = 0.0;         // final engineering axial strain (compression positive)
+  int frames = 0;
+  bool plots = true;
+  long checkpoint_every = 0;
+};
+
+const std::vector<std::string> kColumns = {"case",
+                                           "time",
+                                           "axial_strain",
+                                           "axial_stress",
+                                           "mean_axial_stress",
+                                           "lateral_stress",
+                                           "out_of_plane_stress",
+                                           "mean_stress",
+                                           "volumetric_strain",
+                                           "eps_vp",
+                                           "kinetic_energy_ratio",
+                                           "analytic_axial_stress",
+                                           "analytic_out_of_plane_stress",
+                                           "mean_axial_strain"};
+enum Column {
+  kStrain = 2,
+  kAxial,
+  kMeanAxial,
+  kLateral,
+  kOutOfPlane,
+  kMean,
+  kVolumetric,
+  kPlastic,
+  kRatio,
+  kAnalytic,
+  kAnalyticOutOfPlane,
+  kMeanAxialStrain
+};
+enum WallIndex { kBottom = 0, kTop = 1, kLeft = 2 };
+
+ElementSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
+  ElementSpec spec;
+  ConfigSection scene = config.section("scene");
+  scene.choice("type", {"element-test"});
+  scene.integer_or("dimension", 2, 2, 2);
+  if (!config.has_section("material")) {
+    throw InputError(config.source_name() + ": missing [material] section (the soil model)");
+  }
+  ConfigSection material = config.section("material");
+  ConfigSection integration = config.section_or_empty("integration");
+  model = make_model(material, integration);
+  const double density = material.number("density", Range::positive());
+  ConfigSection sph = config.section("sph");
+  spec.physics = read_element_physics(sph, density);
+
+  ConfigSection geometry = config.section("geometry");
+  spec.width = geometry.number("width", Range::positive());
+  spec.height = geometry.number("height", Range::positive());
+  require_kernel_room(geometry, "width", spec.width, spec.physics);
+  require_kernel_room(geometry, "height", spec.height, spec.physics);
+
+  ConfigSection loading = config.section("loading");
+  spec.strain_rates = loading.numbers("strain_rates", Range::positive());
+  if (spec.strain_rates.empty()) {
+    loading.fail("strain_rates", "expected at least one axial strain rate (1/s), found none");
+  }
+  spec.axial_strain = loading.number("axial_strain", Range::open(0.0, 0.5));
+
+  ConfigSection output = config.section_or_empty("output");
+  spec.frames = static_cast<int>(output.integer_or("frames", 10, 0, 100000));
+  spec.plots = output.boolean_or("plots", true);
+  spec.checkpoint_every = output.integer_or("checkpoint_every", 0, 0, 1L << 40);
+  config.reject_unknown();
+  return spec;
+}
+
+std::unique_ptr<Engine<2>> build(const ElementSpec& spec, const Model& model, double rate) {
+  const double dx = spec.physics.spacing, rho = spec.physics.density;
+  const int columns = static_cast<int>(std::lround(spec.width / dx));
+  const int rows = static_cast<int>(std::lround(spec.height / dx));
+  const double height = rows * dx;
+  const double support = 2.0 * spec.physics.smoothing_ratio * dx;
+  const ElasticConstants& elastic = model.elastic();
+  const double lateral = elastic.lame_lambda() / (elastic.lame_lambda() + 2.0 * elastic.shear);
+  Particles<2> particles;
+  for (int row = 0; row < rows; ++row) {
+    for (int column = 0; column < columns; ++column) {
+      const Eigen::Vector2d r((column + 0.5) * dx, (row + 0.5) * dx);
+      particles.add(r, rho * dx * dx, rho, Vector6::Zero(), -1);
+      particles.velocity.back() = Eigen::Vector2d(rate * lateral * r.x(), -rate * r.y());
+    }
+  }
+  std::vector<Wall<2>> walls(3);
+  for (Wall<2>& wall : walls) wall.free_slip = true;
+  walls[kBottom].axis = 1;
+  walls[kBottom].side = 1.0;
+  walls[kBottom].plane = 0.0;
+  walls[kTop].axis = 1;
+  walls[kTop].side = -1.0;
+  walls[kTop].plane = height;
+  walls[kTop].velocity[1] = -rate * height;
+  walls[kLeft].axis = 0;
+  walls[kLeft].side = 1.0;
+  walls[kLeft].plane = 0.0;
+  // Ghost particles (§3.3.2, Eq 3.28): the mirror images of the soil particles within a kernel
+  // support (plus a spacing of margin) of each wall. They carry the mirrored stress and the
+  // reflected velocity, which continues a linear velocity field exactly across the wall.
+  const std::size_t soil = particles.size();
+  const double reach = support + dx;
+  for (int w = 0; w < 3; ++w) {
+    for (std::size_t i = 0; i < soil; ++i) {
+      const double distance =
+          walls[w].side * (particles.position[i][walls[w].axis] - walls[w].plane);
+      if (distance >= reach) continue;
+      Eigen::Vector2d image = particles.position[i];
+      image[walls[w].axis] = 2.0 * walls[w].plane - image[walls[w].axis];
+      particles.add(image, particles.mass[i], rho, Vector6::Zero(), w, static_cast<int>(i));
+    }
+  }
+  return std::make_unique<Engine<2>>(spec.physics, model, std::move(particles), std::move(walls));
+}
+
+std::string fingerprint(const ElementSpec& spec, const Model& model) {
+  std::ostringstream text;
+  text << std::setprecision(17) << "element-test model=" << model.name()
+       << " dx=" << spec.physics.spacing << " h/dx=" << spec.physics.smoothing_ratio
+       << " courant=" << spec.physics.courant << " width=" << spec.width
+       << " height=" << spec.height << " strain=" << spec.axial_strain << " rates=";
+  for (double s : spec.strain_rates) text << s << ';';
+  return text.str();
+}
+}  // namespace
+
+nlohmann::json run_element_test(Config& config, const RunOptions& options) {
+  std::unique_ptr<Model> model;
+  const ElementSpec spec = read_spec(config, model);
+  const auto* perzyna = dynamic_cast<const VonMisesPerzyna*>(model.get());
+  const double dx = spec.physics.spacing;
+  const double height = std::lround(spec.height / dx) * dx;
+
+  CaseLoop loop;
+  loop.scene = "element-test";
+  loop.fingerprint = fingerprint(spec, *model);
+  loop.cases = static_cast<int>(spec.strain_rates.size());
+  loop.columns = kColumns;
+  loop.frames = spec.frames;
+  loop.checkpoint_every = spec.checkpoint_every;
+  loop.build = [&](int k) { return build(spec, *model, spec.strain_rates[k]); };
+  loop.duration = [&](int k) { return spec.axial_strain / spec.strain_rates[k]; };
+  loop.measure = [&](int, const Engine<2>& engine, double* out) {
+    const auto& particles = engine.particles();
+    const auto& walls = engine.walls();
+    double volume = 0.0, axial = 0.0, lateral = 0.0, normal = 0.0, mean = 0.0, plastic = 0.0,
+           initial = 0.0, strain = 0.0;
+    for (std::size_t i = 0; i < particles.soil_count; ++i) {
+      const double v = particles.mass[i] / particles.density[i];
+      const Vector6& s = particles.state[i].stress;  // diagonal Mandel = components
+      volume += v;
+      initial += particles.mass[i] / spec.physics.density;
+      lateral -= v * s(0);
+      axial -= v * s(1);
+      normal -= v * s(2);
+      mean -= v * (s(0) + s(1) + s(2)) / 3.0;
+      plastic += v * particles.state[i].internal[0];
+      strain -= v * particles.strain[i](1);
+    }
+    const double current = walls[kTop].plane - walls[kBottom].plane;
+    const double reaction = 0.5 * (walls[kTop].reaction[1] - walls[kBottom].reaction[1]);
+    const double work = std::abs(engine.internal_work());
+    out[kStrain - 2] = 1.0 - current / height;
+    out[kAxial - 2] = reaction / (volume / current);
+    out[kMeanAxial - 2] = axial / volume;
+    out[kLateral - 2] = lateral / volume;
+    out[kOutOfPlane - 2] = normal / volume;
+    out[kMean - 2] = mean / volume;
+    out[kVolumetric - 2] = 1.0 - volume / initial;
+    out[kPlastic - 2] = plastic / volume;
+    out[kRatio - 2] = work > 0 ? engine.kinetic_energy() / work : 0.0;
+    out[kMeanAxialStrain - 2] = strain / volume;
+    out[kAnalytic - 2] = out[kAnalyticOutOfPlane - 2] = std::numeric_limits<double>::quiet_NaN();
+  };
+  LoopResult result = run_cases(loop, options);
+
+  nlohmann::json summary = common_summary(loop, result, *model);
+  summary["axial_strain"] = spec.axial_strain;
+  summary["stress_definition"] =
+      "axial_stress: platen reaction / current width, compression positive (Pa)";
+  summary["reference"] =
+      perzyna ? "homogeneous plane-strain solution, RK4 (homogeneous_solutions.hpp)" : "none";
+  nlohmann::json cases = nlohmann::json::array();
+  double worst_peak = 0.0, worst_final = 0.0, worst_curve = 0.0;
+  for (int k = 0; k < loop.cases; ++k) {
+    const double rate = spec.strain_rates[k], speed = rate * height;
+    std::unique_ptr<PerzynaPlaneStrainCompression> solution;
+    double step = 0.0;
+    if (perzyna) {
+      const PerzynaParameters& p = perzyna->parameters();
+      solution = std::make_unique<PerzynaPlaneStrainCompression>(p);
+      // Far below the viscoplastic relaxation time eta sigma_0 / (G + H).
+      const double relaxation = p.viscosity * p.yield_stress / (p.elastic.shear + p.hardening);
+      step =
+          std::min(relaxation > 0 ? relaxation / 200.0 : 1e300, spec.axial_strain / rate / 2000.0);
+    }
+    const std::function<double(double)> true_rate = [&](double t) {
+      return -speed / (height - speed * t);
+    };
+    double peak = -1e300, reference_peak = -1e300, curve = 0.0;
+    const std::vector<double>* last = nullptr;
+    for (auto& row : result.rows) {
+      if (static_cast<int>(row[0]) != k) continue;
+      peak = std::max(peak, row[kAxial]);
+      if (solution) {
+        solution->advance(row[1], true_rate, step);
+        row[kAnalytic] = -solution->axial_stress();
+        row[kAnalyticOutOfPlane] = -solution->out_of_plane_stress();
+        reference_peak = std::max(reference_peak, row[kAnalytic]);
+      }
+      last = &row;
+    }
+    nlohmann::json entry;
+    entry["strain_rate"] = rate;
+    entry["platen_velocity"] = speed;
+    entry["peak_axial_stress"] = peak;
+    entry["final_axial_stress"] = last ? (*last)[kAxial] : 0.0;
+    if (solution && last) {
+      for (const auto& row : result.rows) {
+        if (static_cast<int>(row[0]) != k) continue;
+        curve = std::max(curve, std::abs(row[kAxial] - row[kAnalytic]) / reference_peak);
+      }
+      const double final_reference = (*last)[kAnalytic];
+      entry["analytic_peak_axial_stress"] = reference_peak;
+      entry["analytic_final_axial_stress"] = final_reference;
+      entry["peak_axial_stress_error"] = std::abs(peak - reference_peak) / reference_peak;
+      entry["final_axial_stress_error"] =
+          std::abs((*last)[kAxial] - final_reference) / final_reference;
+      entry["max_curve_error"] = curve;
+      worst_peak = std::max(worst_peak, entry["peak_axial_stress_error"].get<double>());
+      worst_final = std::max(worst_final, entry["final_axial_stress_error"].get<double>());
+      worst_curve = std::max(worst_curve, curve);
+    }
+    cases.push_back(entry);
+  }
+  summary["cases"] = cases;
+  if (perzyna) {
+    summary["peak_axial_stress_error"] = worst_peak;
+    summary["final_axial_stress_error"] = worst_final;
+    summary["max_curve_error"] = worst_curve;
+  }
+
+  const std::string dir = options.directory + "/";
+  write_atomically(dir + "history.csv", history_text(loop.columns, result.rows));
+  std::vector<std::string> figures;
+  if (spec.plots) {
+    std::ostringstream script;
+    script << "set datafile separator ','\nset grid\nset key below\n"
+           << "set xlabel 'axial strain (%)'\nset ylabel 'axial stress (kPa)'\n"
+           << "set title 'SPH element test, " << model->name() << "'\nplot ";
+    for (int k = 0; k < loop.cases; ++k) {
+      const std::string file = "'" + dir + "history.csv'";
+      const std::string select = "($1==" + std::to_string(k) + "?";
+      script << (k ? ", " : "") << file << " using " << select << "$3*100:1/0):($4/1e3)"
+             << " with points pt 7 ps 0.4 lc " << k + 1 << " title 'SPH " << spec.strain_rates[k]
+             << " /s'";
+      if (perzyna) {
+        script << ", " << file << " using " << select << "$3*100:1/0):($12/1e3)"
+               << " with lines lw 2 dt 2 lc " << k + 1 << " notitle";
+      }
+    }
+    if (run_gnuplot(script.str(), dir + "axial_stress.png")) figures.push_back("axial_stress.png");
+  }
+  summary["figures"] = figures;
+  write_atomically(dir + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace shearband::sph

@@ -1,0 +1,264 @@
+// The `simple-shear` scene: thesis §3.5.3 (Mohr-Coulomb perfect plasticity, Figs 3.12-3.14) and
+// §3.5.4 (softening, Eqs 3.79-3.81, Figs 3.15-3.17). A square specimen of `size` on a square
+// lattice, with a central free area of `free_size`; the boundary area around it keeps the
+// velocity field v_x = gamma_dot y, v_y = 0 of Eq 3.78 throughout (Engine::hold_velocity). The
+// whole specimen starts with that field and with the isotropic stress -sigma_0 I of its case, so
+// the free area is sheared homogeneously from the first step without a starting wave. Stress
+// and strain are measured at the centre by Shepard interpolation (Eq 3.21), as the thesis does.
+// One case per normal stress; the reference is the closed form of
+// verification/pointwise/homogeneous_solutions.hpp (psi = 0).
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "models/errors.hpp"
+#include "models/model_factory.hpp"
+#include "models/mohr_coulomb.hpp"
+#include "sph/element_scenes.hpp"
+#include "sph/output.hpp"
+#include "verification/pointwise/homogeneous_solutions.hpp"
+
+namespace shearband::sph {
+
+namespace {
+struct ShearSpec {
+  PhysicsSettings physics;
+  double size = 0.0, free_size = 0.0;
+  std::vector<double> normal_stresses;
+  double shear_strain = 0.0;  // final tensor eps_xy
+  double shear_rate = 0.0;    // gamma_dot = dv_x/dy (1/s)
+  int frames = 0;
+  bool plots = true;
+  long checkpoint_every = 0;
+};
+
+// Columns; the reference column is filled after the run.
+const std::vector<std::string> kColumns = {"case",
+                                           "time",
+                                           "shear_strain",
+                                           "shear_stress",
+                                           "normal_stress",
+                                           "lateral_stress",
+                                           "out_of_plane_stress",
+                                           "mean_stress",
+                                           "eps_p_eq",
+                                           "kinetic_energy_ratio",
+                                           "analytic_shear_stress"};
+enum Column {
+  kStrain = 2,
+  kShear,
+  kNormal,
+  kLateral,
+  kOutOfPlane,
+  kMean,
+  kPlastic,
+  kRatio,
+  kAnalytic
+};
+
+ShearSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
+  ShearSpec spec;
+  ConfigSection scene = config.section("scene");
+  scene.choice("type", {"simple-shear"});
+  scene.integer_or("dimension", 2, 2, 2);
+  if (!config.has_section("material")) {
+    throw InputError(config.source_name() + ": missing [material] section (the soil model)");
+  }
+  ConfigSection material = config.section("material");
+  ConfigSection integration = config.section_or_empty("integration");
+  model = make_model(material, integration);
+  const double density = material.number("density", Range::positive());
+  ConfigSection sph = config.section("sph");
+  spec.physics = read_element_physics(sph, density);
+
+  ConfigSection geometry = config.section("geometry");
+  spec.size = geometry.number("size", Range::positive());
+  spec.free_size = geometry.number("free_size", Range::positive());
+  require_kernel_room(geometry, "free_size", spec.free_size, spec.physics);
+  const double support = 2.0 * spec.physics.smoothing_ratio * spec.physics.spacing;
+  if (spec.size < spec.free_size + 2.0 * support) {
+    std::ostringstream message;
+    message << "expected the specimen to exceed the free area by a kernel support on each side "
+               "(the boundary area drives it), i.e. at least "
+            << spec.free_size + 2.0 * support << " m, found " << spec.size;
+    geometry.fail("size", message.str());
+  }
+
+  ConfigSection loading = config.section("loading");
+  spec.normal_stresses = loading.numbers("normal_stresses", Range::positive());
+  if (spec.normal_stresses.empty()) {
+    loading.fail("normal_stresses", "expected at least one normal stress (Pa), found none");
+  }
+  spec.shear_strain = loading.number("shear_strain", Range::open(0.0, 0.5));
+  spec.shear_rate = loading.number_or("shear_rate", 0.01, Range::positive());
+
+  ConfigSection output = config.section_or_empty("output");
+  spec.frames = static_cast<int>(output.integer_or("frames", 10, 0, 100000));
+  spec.plots = output.boolean_or("plots", true);
+  spec.checkpoint_every = output.integer_or("checkpoint_every", 0, 0, 1L << 40);
+  config.reject_unknown();
+  return spec;
+}
+
+std::unique_ptr<Engine<2>> build(const ShearSpec& spec, const Model& model, double normal) {
+  const double dx = spec.physics.spacing, rho = spec.physics.density;
+  const int count = static_cast<int>(std::lround(spec.size / dx));
+  const double half = 0.5 * count * dx, free_half = 0.5 * spec.free_size;
+  Particles<2> particles;
+  std::vector<std::size_t> held;
+  const Vector6 initial = -normal * identity6();
+  for (int row = 0; row < count; ++row) {
+    for (int column = 0; column < count; ++column) {
+      const Eigen::Vector2d r((column + 0.5) * dx - half, (row + 0.5) * dx - half);
+      particles.add(r, rho * dx * dx, rho, initial, -1);
+      particles.velocity.back() = Eigen::Vector2d(spec.shear_rate * r.y(), 0.0);  // Eq 3.78
+      if (std::abs(r.x()) > free_half || std::abs(r.y()) > free_half) {
+        held.push_back(particles.size() - 1);
+      }
+    }
+  }
+  auto engine = std::make_unique<Engine<2>>(spec.physics, model, std::move(particles),
+                                            std::vector<Wall<2>>{});
+  engine->hold_velocity(held);
+  return engine;
+}
+
+std::string fingerprint(const ShearSpec& spec, const Model& model) {
+  std::ostringstream text;
+  text << std::setprecision(17) << "simple-shear model=" << model.name()
+       << " dx=" << spec.physics.spacing << " h/dx=" << spec.physics.smoothing_ratio
+       << " courant=" << spec.physics.courant << " size=" << spec.size << " free=" << spec.free_size
+       << " strain=" << spec.shear_strain << " rate=" << spec.shear_rate << " stresses=";
+  for (double s : spec.normal_stresses) text << s << ';';
+  return text.str();
+}
+}  // namespace
+
+nlohmann::json run_simple_shear(Config& config, const RunOptions& options) {
+  std::unique_ptr<Model> model;
+  const ShearSpec spec = read_spec(config, model);
+  const auto* mohr_coulomb = dynamic_cast<const MohrCoulomb*>(model.get());
+  const bool analytic = mohr_coulomb != nullptr &&
+                        mohr_coulomb->parameters().dilation_peak == 0.0 &&
+                        mohr_coulomb->parameters().dilation_residual == 0.0 &&
+                        !mohr_coulomb->parameters().suction_dependent;
+
+  CaseLoop loop;
+  loop.scene = "simple-shear";
+  loop.fingerprint = fingerprint(spec, *model);
+  loop.cases = static_cast<int>(spec.normal_stresses.size());
+  loop.columns = kColumns;
+  loop.frames = spec.frames;
+  loop.checkpoint_every = spec.checkpoint_every;
+  loop.build = [&](int k) { return build(spec, *model, spec.normal_stresses[k]); };
+  // gamma = 2 eps_xy = gamma_dot t.
+  loop.duration = [&](int) { return 2.0 * spec.shear_strain / spec.shear_rate; };
+  loop.measure = [&](int, const Engine<2>& engine, double* out) {
+    Vector6 stress, strain;
+    engine.interpolate(Eigen::Vector2d::Zero(), stress, strain);
+    const Vector6 s = components_from_mandel(stress), e = components_from_mandel(strain);
+    double plastic = 0.0, weight = 0.0;
+    const auto& particles = engine.particles();
+    const double support = engine.kernel().support();
+    for (std::size_t i = 0; i < particles.soil_count; ++i) {
+      const double r = particles.position[i].norm();
+      if (r >= support) continue;
+      const double w = engine.kernel().value(r);
+      plastic += w * particles.state[i].internal[0];
+      weight += w;
+    }
+    const double work = std::abs(engine.internal_work());
+    out[kStrain - 2] = e(5);
+    out[kShear - 2] = s(5);
+    out[kNormal - 2] = -s(1);
+    out[kLateral - 2] = -s(0);
+    out[kOutOfPlane - 2] = -s(2);
+    out[kMean - 2] = -(s(0) + s(1) + s(2)) / 3.0;
+    out[kPlastic - 2] = weight > 0 ? plastic / weight : 0.0;
+    out[kRatio - 2] = work > 0 ? engine.kinetic_energy() / work : 0.0;
+    out[kAnalytic - 2] = std::numeric_limits<double>::quiet_NaN();
+  };
+  LoopResult result = run_cases(loop, options);
+
+  nlohmann::json summary = common_summary(loop, result, *model);
+  summary["shear_rate"] = spec.shear_rate;
+  summary["shear_strain"] = spec.shear_strain;
+  summary["measured_at"] = "centre of the specimen, Shepard interpolation (Eq 3.21)";
+  summary["shear_strain_definition"] = "tensor eps_xy (gamma = 2 eps_xy)";
+  summary["reference"] = analytic ? "closed form, psi = 0 (homogeneous_solutions.hpp)" : "none";
+  nlohmann::json cases = nlohmann::json::array();
+  double worst_peak = 0.0, worst_residual = 0.0, worst_curve = 0.0, worst_drift = 0.0;
+  for (int k = 0; k < loop.cases; ++k) {
+    const double normal = spec.normal_stresses[k];
+    double peak = -1e300, drift = 0.0, curve = 0.0;
+    const std::vector<double>* last = nullptr;
+    const double reference_peak =
+        analytic ? simple_shear_mohr_coulomb_yield(mohr_coulomb->parameters(), normal) : 0.0;
+    for (auto& row : result.rows) {
+      if (static_cast<int>(row[0]) != k) continue;
+      peak = std::max(peak, row[kShear]);
+      drift = std::max(drift, std::abs(row[kNormal] - normal) / normal);
+      if (analytic) {
+        row[kAnalytic] = simple_shear_mohr_coulomb_stress(mohr_coulomb->parameters(), normal,
+                                                          std::max(0.0, row[kStrain]));
+        curve = std::max(curve, std::abs(row[kShear] - row[kAnalytic]) / reference_peak);
+      }
+      last = &row;
+    }
+    nlohmann::json entry;
+    entry["normal_stress"] = normal;
+    entry["peak_shear_stress"] = peak;
+    entry["final_shear_strain"] = last ? (*last)[kStrain] : 0.0;
+    entry["residual_shear_stress"] = last ? (*last)[kShear] : 0.0;
+    entry["normal_stress_drift"] = drift;
+    if (analytic && last) {
+      const double residual = (*last)[kAnalytic];
+      entry["analytic_peak_shear_stress"] = reference_peak;
+      entry["analytic_residual_shear_stress"] = residual;
+      entry["peak_shear_stress_error"] = std::abs(peak - reference_peak) / reference_peak;
+      entry["residual_shear_stress_error"] = std::abs((*last)[kShear] - residual) / residual;
+      entry["max_curve_error"] = curve;
+      worst_peak = std::max(worst_peak, entry["peak_shear_stress_error"].get<double>());
+      worst_residual = std::max(worst_residual, entry["residual_shear_stress_error"].get<double>());
+      worst_curve = std::max(worst_curve, curve);
+    }
+    worst_drift = std::max(worst_drift, drift);
+    cases.push_back(entry);
+  }
+  summary["cases"] = cases;
+  summary["normal_stress_drift"] = worst_drift;
+  if (analytic) {
+    summary["peak_shear_stress_error"] = worst_peak;
+    summary["residual_shear_stress_error"] = worst_residual;
+    summary["max_curve_error"] = worst_curve;
+  }
+
+  const std::string dir = options.directory + "/";
+  write_atomically(dir + "history.csv", history_text(loop.columns, result.rows));
+  std::vector<std::string> figures;
+  if (spec.plots) {
+    std::ostringstream script;
+    script << "set datafile separator ','\nset grid\nset key below\n"
+           << "set xlabel 'shear strain eps_xy (%)'\nset ylabel 'shear stress sig_xy (kPa)'\n"
+           << "set title 'SPH simple shear, " << model->name() << "'\nplot ";
+    for (int k = 0; k < loop.cases; ++k) {
+      const std::string file = "'" + dir + "history.csv'";
+      const std::string select = "($1==" + std::to_string(k) + "?";
+      script << (k ? ", " : "") << file << " using " << select << "$3*100:1/0):($4/1e3)"
+             << " with points pt 7 ps 0.5 lc " << k + 1 << " title 'SPH "
+             << spec.normal_stresses[k] / 1e3 << " kPa'";
+      if (analytic) {
+        script << ", " << file << " using " << select << "$3*100:1/0):($11/1e3)"
+               << " with lines lw 2 dt 2 lc " << k + 1 << " title 'closed form'";
+      }
+    }
+    if (run_gnuplot(script.str(), dir + "shear_stress.png")) figures.push_back("shear_stress.png");
+  }
+  summary["figures"] = figures;
+  write_atomically(dir + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace shearband::sph
