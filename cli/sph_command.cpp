@@ -1,5 +1,6 @@
-// `shearband sph SCENE.toml [-o DIR] [--set section.key=value ...]`: runs an SPH scene
-// (sph/scene.hpp) and writes its outputs into DIR.
+// `shearband sph SCENE.toml [-o DIR] [--resume DIR] [--set section.key=value ...]`: runs an SPH
+// scene (sph/scene.hpp) and writes its outputs into DIR. --resume continues from the checkpoint
+// an earlier run of the same scene left in its folder (into that folder unless -o is given).
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -13,17 +14,22 @@ CLI::App* add_sph(CLI::App& app, Handler& handler) {
   auto resume = std::make_shared<std::string>();
   auto overrides = std::make_shared<std::vector<std::string>>();
   CLI::App* command =
-      app.add_subcommand("sph", "Run an SPH scene (confined-disc, biaxial, triaxial)");
+      app.add_subcommand("sph",
+                         "Run an SPH scene (confined-disc, biaxial, triaxial, simple-shear, "
+                         "element-test)");
   command->add_option("scene", *scene, "Scene file (TOML)")->required();
-  command->add_option("-o,--output", *output, "Output folder");
-  command->add_option("--resume", *resume, "Resume from the last frame in this folder");
+  CLI::Option* output_option = command->add_option("-o,--output", *output, "Output folder");
+  command->add_option("--resume", *resume,
+                      "Continue from the checkpoint in this folder (simple-shear, element-test)");
   command->add_option("--set", *overrides, "Override a scene key: section.key=value (repeatable)");
-  command->callback([&handler, scene, output, resume, overrides]() {
-    handler = [scene, output, resume, overrides] {
-      if (!resume->empty()) return not_built("sph --resume", "resuming from a frame");
+  command->callback([&handler, scene, output, resume, overrides, output_option]() {
+    const bool output_given = output_option->count() > 0;
+    handler = [scene, output, resume, overrides, output_given] {
       Config config = load_config(*scene, *overrides);
       sph::RunOptions options;
       options.directory = *output;
+      options.resume = *resume;
+      if (!resume->empty() && !output_given) options.directory = *resume;
       const nlohmann::json summary = sph::run_scene(config, options);
       std::cout << summary.dump(2) << "\n";
       return 0;

@@ -177,6 +177,7 @@ LoopResult run_cases(const CaseLoop& loop, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   const std::size_t width = loop.columns.size();
+  long session_steps = 0;
   for (; state.case_index < loop.cases; ++state.case_index) {
     const int k = state.case_index;
     auto record = [&]() {
@@ -221,12 +222,20 @@ LoopResult run_cases(const CaseLoop& loop, const RunOptions& options) {
       if (step % checkpoint_every == 0 && step < steps) {
         write_checkpoint(checkpoint, loop, state, engine.get());
       }
+      if (++session_steps == options.stop_after_steps && step < steps) {
+        write_checkpoint(checkpoint, loop, state, engine.get());
+        result.interrupted = true;
+        result.rows = std::move(state.rows);
+        result.cases = std::move(state.cases);
+        return result;
+      }
       if (options.progress && step >= next_progress) {
         std::cerr << "sph: " << loop.scene << " case " << k + 1 << "/" << loop.cases << ", "
                   << std::lround(100.0 * step / steps) << " %\n";
         next_progress += std::max(1L, steps / 10);
       }
     }
+    if (options.on_case_end) options.on_case_end(k, *engine);
     CaseRecord done;
     done.steps = steps;
     done.time_step = engine->time_step();

@@ -53,6 +53,7 @@ struct LoopResult {
   std::vector<CaseRecord> cases;
   double wall_time = 0.0, cpu_time = 0.0;  // of this session
   bool resumed = false;
+  bool interrupted = false;  // stopped by RunOptions::stop_after_steps
   long resumed_at_step = 0;  // global step count of the checkpoint resumed from
 };
 

@@ -207,6 +207,7 @@ nlohmann::json run_element_test(Config& config, const RunOptions& options) {
     out[kAnalytic - 2] = out[kAnalyticOutOfPlane - 2] = std::numeric_limits<double>::quiet_NaN();
   };
   LoopResult result = run_cases(loop, options);
+  if (result.interrupted) return {{"scene", loop.scene}, {"interrupted", true}};
 
   nlohmann::json summary = common_summary(loop, result, *model);
   summary["axial_strain"] = spec.axial_strain;

@@ -655,8 +655,9 @@ nlohmann::json run_scene(Config& config, const RunOptions& options) {
     if (type == "element-test") return run_element_test(config, options);
   }
   if (!options.resume.empty()) {
-    throw InputError("sph --resume: checkpoints are written by the simple-shear and element-test "
-                     "scenes only; this scene cannot be resumed yet");
+    throw InputError(
+        "sph --resume: checkpoints are written by the simple-shear and element-test "
+        "scenes only; this scene cannot be resumed yet");
   }
   std::unique_ptr<Model> model;
   const SceneSpec spec = read_spec(config, model);

@@ -6,6 +6,7 @@
 // the figures into a folder.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,12 +14,20 @@
 
 namespace shearband::sph {
 
+template <int D>
+class Engine;
+
 struct RunOptions {
   std::string directory = "sph-output";
   bool progress = true;  // a progress line on stderr
   // A folder holding checkpoint.bin from an earlier run of the same scene: continue from it
   // (simple-shear and element-test scenes; the others refuse).
   std::string resume;
+  // For tests of the restart (element scenes): stop after this many steps of this session, with
+  // a checkpoint, as an interrupted run would (0: run to the end); and a look at the engine at
+  // the end of every loading case.
+  long stop_after_steps = 0;
+  std::function<void(int, const Engine<2>&)> on_case_end;
 };
 
 // Reads every key (InputError on bad input), runs, writes the outputs; returns the summary.

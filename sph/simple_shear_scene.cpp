@@ -181,6 +181,7 @@ nlohmann::json run_simple_shear(Config& config, const RunOptions& options) {
     out[kAnalytic - 2] = std::numeric_limits<double>::quiet_NaN();
   };
   LoopResult result = run_cases(loop, options);
+  if (result.interrupted) return {{"scene", loop.scene}, {"interrupted", true}};
 
   nlohmann::json summary = common_summary(loop, result, *model);
   summary["shear_rate"] = spec.shear_rate;
