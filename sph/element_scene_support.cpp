@@ -242,12 +242,19 @@ LoopResult run_cases(const CaseLoop& loop, const RunOptions& options) {
     done.particles = engine->particles().soil_count;
     done.wall_particles = engine->particles().size() - done.particles;
     state.cases.push_back(done);
-    state.time_offset += engine->time();
+    state.time_offset += engine->time() + engine->time_step();  // frame times stay increasing
     engine.reset();
     write_checkpoint(
         checkpoint, loop,
         LoopState{state.case_index + 1, state.rows, state.cases, state.frames, state.time_offset},
         nullptr);
+    if (options.stop_after_steps > 0 && session_steps >= options.stop_after_steps &&
+        state.case_index + 1 < loop.cases) {
+      result.interrupted = true;
+      result.rows = std::move(state.rows);
+      result.cases = std::move(state.cases);
+      return result;
+    }
   }
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

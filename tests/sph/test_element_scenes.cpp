@@ -284,13 +284,22 @@ TEST_CASE("an interrupted element scene resumes bit for bit") {
     }
     CHECK(identical);
   }
-  // The history of the resumed run is the uninterrupted one, row for row.
-  std::ifstream a(folder("resume_full") + "/history.csv"),
-      b(folder("resume_split") + "/history.csv");
-  std::stringstream text_a, text_b;
-  text_a << a.rdbuf();
-  text_b << b.rdbuf();
-  CHECK(text_a.str() == text_b.str());
+  // The history of the resumed run is the uninterrupted one, row for row; also when the run
+  // stopped between two cases.
+  auto history = [](const std::string& name) {
+    std::ifstream in(folder(name) + "/history.csv");
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  CHECK(history("resume_full") == history("resume_split"));
+  sph::RunOptions between;
+  between.stop_after_steps = per_case;
+  CHECK(run(text, "resume_between", between)["interrupted"].get<bool>());
+  between.stop_after_steps = 0;
+  between.resume = folder("resume_between");
+  CHECK(run(text, "resume_between", between)["resumed_at_step"].get<long>() == per_case);
+  CHECK(history("resume_full") == history("resume_between"));
   // A checkpoint of another scene is refused.
   sph::RunOptions other;
   other.resume = folder("resume_split");
