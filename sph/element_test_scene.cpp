@@ -291,7 +291,8 @@ nlohmann::json run_element_test(Config& config, const RunOptions& options) {
              << " /s'";
       if (perzyna) {
         script << ", " << file << " using " << select << "$3*100:1/0):($12/1e3)"
-               << " with lines lw 2 dt 2 lc " << k + 1 << " notitle";
+               << " with lines lw 1.5 dt 2 lc rgb 'black' "
+               << (k ? "notitle" : "title 'homogeneous solution'");
       }
     }
     if (run_gnuplot(script.str(), dir + "axial_stress.png")) figures.push_back("axial_stress.png");

@@ -252,7 +252,8 @@ nlohmann::json run_simple_shear(Config& config, const RunOptions& options) {
              << spec.normal_stresses[k] / 1e3 << " kPa'";
       if (analytic) {
         script << ", " << file << " using " << select << "$3*100:1/0):($11/1e3)"
-               << " with lines lw 2 dt 2 lc " << k + 1 << " title 'closed form'";
+               << " with lines lw 1.5 dt 2 lc rgb 'black' "
+               << (k ? "notitle" : "title 'closed form'");
       }
     }
     if (run_gnuplot(script.str(), dir + "shear_stress.png")) figures.push_back("shear_stress.png");
