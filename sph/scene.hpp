@@ -1,9 +1,8 @@
 // SPH scenes read from a scene file: the confined disc (§4.3.3), the plane-strain biaxial test
 // (§4.4.1) and the triaxial cylinder (§4.4.2) of thesis chapter 4, and the element scenes of
 // chapter 3, simple shear (§3.5.3-3.5.4) and the Perzyna element test (§3.5.2), in
-// sph/element_scenes.hpp. A scene builds the
-// particles and walls, runs the engine and writes summary.json, history.csv, the VTK frames and
-// the figures into a folder.
+// sph/element_scenes.hpp. A scene builds the particles and walls, runs the engine and writes
+// summary.json, history.csv, the VTK frames and the figures into a folder.
 #pragma once
 
 #include <functional>
