@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "models/errors.hpp"
+#include "models/model_factory.hpp"
 #include "sph/binary_io.hpp"
 #include "sph/element_scenes.hpp"
 #include "sph/output.hpp"
@@ -146,6 +147,30 @@ PhysicsSettings read_element_physics(ConfigSection& sph, double density) {
                            : Integrator::leap_frog;
   physics.beta_max = sph.number_or("beta_max", 1.5, Range::closed(1.0, 2.0));
   return physics;
+}
+
+PhysicsSettings read_element_head(Config& config, const char* type, std::unique_ptr<Model>& model) {
+  ConfigSection scene = config.section("scene");
+  scene.choice("type", {type});
+  scene.integer_or("dimension", 2, 2, 2);
+  if (!config.has_section("material")) {
+    throw InputError(config.source_name() + ": missing [material] section (the soil model)");
+  }
+  ConfigSection material = config.section("material");
+  ConfigSection integration = config.section_or_empty("integration");
+  model = make_model(material, integration);
+  const double density = material.number("density", Range::positive());
+  ConfigSection sph = config.section("sph");
+  return read_element_physics(sph, density);
+}
+
+ElementOutput read_element_output(Config& config) {
+  ConfigSection section = config.section_or_empty("output");
+  ElementOutput output;
+  output.frames = static_cast<int>(section.integer_or("frames", 10, 0, 100000));
+  output.plots = section.boolean_or("plots", true);
+  output.checkpoint_every = section.integer_or("checkpoint_every", 0, 0, 1L << 40);
+  return output;
 }
 
 void require_kernel_room(ConfigSection& section, const char* key, double length,

@@ -25,6 +25,18 @@ nlohmann::json run_element_test(Config& config, const RunOptions& options);
 // kernel correction, integrator), with the checks of sph/scene.cpp.
 PhysicsSettings read_element_physics(ConfigSection& sph, double density);
 
+// The head every element scene file shares: [scene] type (must be `type`) and dimension 2, the
+// [material] model and density, and the [sph] keys.
+PhysicsSettings read_element_head(Config& config, const char* type, std::unique_ptr<Model>& model);
+
+// The [output] keys of the element scenes.
+struct ElementOutput {
+  int frames = 10;
+  bool plots = true;
+  long checkpoint_every = 0;
+};
+ElementOutput read_element_output(Config& config);
+
 // Fails `key` of `section` unless `length` holds two kernel supports.
 void require_kernel_room(ConfigSection& section, const char* key, double length,
                          const PhysicsSettings& physics);

@@ -67,18 +67,7 @@ enum WallIndex { kBottom = 0, kTop = 1, kLeft = 2 };
 
 ElementSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   ElementSpec spec;
-  ConfigSection scene = config.section("scene");
-  scene.choice("type", {"element-test"});
-  scene.integer_or("dimension", 2, 2, 2);
-  if (!config.has_section("material")) {
-    throw InputError(config.source_name() + ": missing [material] section (the soil model)");
-  }
-  ConfigSection material = config.section("material");
-  ConfigSection integration = config.section_or_empty("integration");
-  model = make_model(material, integration);
-  const double density = material.number("density", Range::positive());
-  ConfigSection sph = config.section("sph");
-  spec.physics = read_element_physics(sph, density);
+  spec.physics = read_element_head(config, "element-test", model);
 
   ConfigSection geometry = config.section("geometry");
   spec.width = geometry.number("width", Range::positive());
@@ -93,10 +82,10 @@ ElementSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   }
   spec.axial_strain = loading.number("axial_strain", Range::open(0.0, 0.5));
 
-  ConfigSection output = config.section_or_empty("output");
-  spec.frames = static_cast<int>(output.integer_or("frames", 10, 0, 100000));
-  spec.plots = output.boolean_or("plots", true);
-  spec.checkpoint_every = output.integer_or("checkpoint_every", 0, 0, 1L << 40);
+  const ElementOutput output = read_element_output(config);
+  spec.frames = output.frames;
+  spec.plots = output.plots;
+  spec.checkpoint_every = output.checkpoint_every;
   config.reject_unknown();
   return spec;
 }

@@ -60,18 +60,7 @@ enum Column {
 
 ShearSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   ShearSpec spec;
-  ConfigSection scene = config.section("scene");
-  scene.choice("type", {"simple-shear"});
-  scene.integer_or("dimension", 2, 2, 2);
-  if (!config.has_section("material")) {
-    throw InputError(config.source_name() + ": missing [material] section (the soil model)");
-  }
-  ConfigSection material = config.section("material");
-  ConfigSection integration = config.section_or_empty("integration");
-  model = make_model(material, integration);
-  const double density = material.number("density", Range::positive());
-  ConfigSection sph = config.section("sph");
-  spec.physics = read_element_physics(sph, density);
+  spec.physics = read_element_head(config, "simple-shear", model);
 
   ConfigSection geometry = config.section("geometry");
   spec.size = geometry.number("size", Range::positive());
@@ -94,10 +83,10 @@ ShearSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   spec.shear_strain = loading.number("shear_strain", Range::open(0.0, 0.5));
   spec.shear_rate = loading.number_or("shear_rate", 0.01, Range::positive());
 
-  ConfigSection output = config.section_or_empty("output");
-  spec.frames = static_cast<int>(output.integer_or("frames", 10, 0, 100000));
-  spec.plots = output.boolean_or("plots", true);
-  spec.checkpoint_every = output.integer_or("checkpoint_every", 0, 0, 1L << 40);
+  const ElementOutput output = read_element_output(config);
+  spec.frames = output.frames;
+  spec.plots = output.plots;
+  spec.checkpoint_every = output.checkpoint_every;
   config.reject_unknown();
   return spec;
 }
