@@ -16,7 +16,6 @@
 #include <sstream>
 
 #include "models/errors.hpp"
-#include "models/model_factory.hpp"
 #include "models/von_mises_perzyna.hpp"
 #include "sph/element_scenes.hpp"
 #include "sph/output.hpp"

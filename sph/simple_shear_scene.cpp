@@ -14,7 +14,6 @@
 #include <sstream>
 
 #include "models/errors.hpp"
-#include "models/model_factory.hpp"
 #include "models/mohr_coulomb.hpp"
 #include "sph/element_scenes.hpp"
 #include "sph/output.hpp"
