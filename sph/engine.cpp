@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "models/errors.hpp"
 
@@ -211,7 +212,11 @@ void Engine<D>::kinematic_pass(const Fields& fields) {
     if constexpr (Correction) moment_[i].setZero();
     if constexpr (Confinement) {
       truncation_[i].setZero();
-      shepard_[i] = mass[i] / fields.density[i] * kernel_.value(0.0);
+      // Eq 4.11 sums over the neighbours j of i, not i itself: on a lattice with h = 1.2 dx the
+      // sum is then 0.68 (2D) and 0.82 (3D) inside and 0.47 / 0.61 on a flat surface, which
+      // the thresholds of Eq 4.10 (0.55 / 0.70) separate; with the self term (0.32 / 0.18)
+      // every particle would exceed them.
+      shepard_[i] = 0.0;
     }
   }
   pair_gradient_.resize(soil_pairs.size() + wall_pairs.size());
@@ -302,7 +307,7 @@ void Engine<D>::kinematic_pass(const Fields& fields) {
 }
 
 template <int D>
-template <bool Viscosity, bool ArtificialStress, bool Correction>
+template <bool Viscosity, bool ArtificialStress, int Correction>
 void Engine<D>::momentum_pass(const Fields& fields) {
   const std::size_t soil = particles_.soil_count;
   const auto& soil_pairs = search_.soil_pairs();
@@ -315,6 +320,8 @@ void Engine<D>::momentum_pass(const Fields& fields) {
   const double inverse_reference = 1.0 / reference_kernel_;
   for (std::size_t i = 0; i < soil; ++i) acceleration_[i].setZero();
   for (auto& wall : walls_) wall.reaction.setZero();
+  const bool partner = Correction == 2 && settings_.confinement;
+  if (partner) partner_truncation_.assign(soil, Vec::Zero());
   // Eq 3.15 with phi_ij = h v_ij.r_ij / (r_ij^2 + 0.01 h^2) and the mean density.
   auto viscous = [&](const Vec& dv, const Vec& r, double rho_mean) {
     const double approach = dv.dot(r);
@@ -325,7 +332,10 @@ void Engine<D>::momentum_pass(const Fields& fields) {
   for (std::size_t p = 0; p < soil_pairs.size(); ++p) {
     const int i = soil_pairs[p][0], j = soil_pairs[p][1];
     const Vec& grad = pair_gradient_[p];
-    Mat bracket = (stress_plane_[i] + stress_plane_[j]) / (fields.density[i] * fields.density[j]);
+    const double density_product = fields.density[i] * fields.density[j];
+    // The conservative form carries the stress outside the bracket (below).
+    Mat bracket = Correction == 2 ? Mat(Mat::Zero())
+                                  : Mat((stress_plane_[i] + stress_plane_[j]) / density_product);
     if constexpr (ArtificialStress) {
       bracket += std::pow(pair_value_[p] * inverse_reference, exponent) *
                  (artificial_[i] + artificial_[j]);  // Eqs 3.19-3.20
@@ -335,9 +345,21 @@ void Engine<D>::momentum_pass(const Fields& fields) {
       bracket.diagonal().array() -= viscous(fields.velocity[i] - fields.velocity[j], r,
                                             0.5 * (fields.density[i] + fields.density[j]));
     }
-    if constexpr (Correction) {
+    if constexpr (Correction == 1) {
       acceleration_[i] += mass[j] * (bracket * (correction_[i] * grad));
       acceleration_[j] -= mass[i] * (bracket * (correction_[j] * grad));
+    } else if constexpr (Correction == 2) {
+      // Viscosity and artificial stress act along the mean corrected gradient.
+      const Vec corrected_i = correction_[i] * grad, corrected_j = correction_[j] * grad;
+      const Vec force =
+          bracket * (0.5 * (corrected_i + corrected_j)) +
+          (stress_plane_[i] * corrected_i + stress_plane_[j] * corrected_j) / density_product;
+      acceleration_[i] += mass[j] * force;
+      acceleration_[j] -= mass[i] * force;
+      if (partner) {
+        partner_truncation_[i] += mass[j] / fields.density[j] * corrected_j;
+        partner_truncation_[j] -= mass[i] / fields.density[i] * corrected_i;
+      }
     } else {
       const Vec force = bracket * grad;
       acceleration_[i] += mass[j] * force;
@@ -369,8 +391,10 @@ void Engine<D>::momentum_pass(const Fields& fields) {
       bracket.diagonal().array() -= viscous(dv, r, 0.5 * (fields.density[a] + fields.density[b]));
     }
     Vec force;
-    if constexpr (Correction) {
+    if constexpr (Correction != 0) {
+      // A wall particle has no correction matrix of its own: the soil particle's is used.
       force = mass[b] * (bracket * (correction_[a] * grad));
+      if (partner) partner_truncation_[a] += mass[b] / fields.density[b] * (correction_[a] * grad);
     } else {
       force = mass[b] * (bracket * grad);
     }
@@ -405,34 +429,25 @@ void Engine<D>::rates(const Fields& fields) {
   else
     kinematic_pass<false, false>(fields);
   particle_terms(fields);
-  const int code = (settings_.artificial_viscosity ? 4 : 0) |
-                   (settings_.artificial_stress ? 2 : 0) | (correction ? 1 : 0);
-  switch (code) {
-    case 0:
-      momentum_pass<false, false, false>(fields);
-      break;
-    case 1:
-      momentum_pass<false, false, true>(fields);
-      break;
-    case 2:
-      momentum_pass<false, true, false>(fields);
-      break;
-    case 3:
-      momentum_pass<false, true, true>(fields);
-      break;
-    case 4:
-      momentum_pass<true, false, false>(fields);
-      break;
-    case 5:
-      momentum_pass<true, false, true>(fields);
-      break;
-    case 6:
-      momentum_pass<true, true, false>(fields);
-      break;
-    default:
-      momentum_pass<true, true, true>(fields);
-      break;
-  }
+  const int mode = momentum_mode();
+  const bool viscosity = settings_.artificial_viscosity, stress = settings_.artificial_stress;
+  auto dispatch = [&](auto correction) {
+    constexpr int C = decltype(correction)::value;
+    if (viscosity && stress)
+      momentum_pass<true, true, C>(fields);
+    else if (viscosity)
+      momentum_pass<true, false, C>(fields);
+    else if (stress)
+      momentum_pass<false, true, C>(fields);
+    else
+      momentum_pass<false, false, C>(fields);
+  };
+  if (mode == 1)
+    dispatch(std::integral_constant<int, 1>{});
+  else if (mode == 2)
+    dispatch(std::integral_constant<int, 2>{});
+  else
+    dispatch(std::integral_constant<int, 0>{});
   const std::size_t soil = particles_.soil_count;
   if (confinement) {
     // Eq 4.8 second term: (2 sigma_c / rho_i) L_i sum_j V_j grad W_ij, on free-surface particles
@@ -442,15 +457,40 @@ void Engine<D>::rates(const Fields& fields) {
     const bool detector = settings_.surface_detector;
     const double threshold = settings_.surface_threshold;
     const bool magnitude = settings_.magnitude_correction;
+    confining_factor_.assign(soil, 0.0);
     for (std::size_t i = 0; i < soil; ++i) {
-      Vec term = (2.0 * pressure / fields.density[i]) * (correction_[i] * truncation_[i]);
+      // The same gradient as the momentum equation, so that the confining term and the
+      // isotropic part -sigma_c I of the stress cancel exactly inside the specimen.
+      const Vec sum = mode == 1 ? Vec(correction_[i] * truncation_[i])
+                      : mode == 2
+                          ? Vec(0.5 * (correction_[i] * truncation_[i] + partner_truncation_[i]))
+                          : truncation_[i];
+      Vec term = (2.0 * pressure / fields.density[i]) * sum;
       const double length = term.norm();
       if (confining_reference_[i] < 0.0) confining_reference_[i] = length;
       if (detector && shepard_[i] > threshold) continue;
+      double factor = 1.0;
       if (magnitude && confining_reference_[i] > 0.05 * scale && length > 0.0) {
-        term *= confining_reference_[i] / length;
+        factor = confining_reference_[i] / length;
       }
-      acceleration_[i] += term;
+      confining_factor_[i] = factor;
+      acceleration_[i] += factor * term;
+    }
+    // The share of the confining term that comes from wall neighbours is a force between the
+    // soil particle and the wall, so the wall's reaction includes it. It cancels the isotropic
+    // part -sigma_c I of the stress pair force exactly, and the wall then measures the stress
+    // in excess of the confinement: on a platen, the deviator q times the area, as the ram of a
+    // triaxial cell does, whatever the platen's overhang.
+    const auto& wall_pairs = search_.wall_pairs();
+    const std::size_t offset = search_.soil_pairs().size();
+    for (std::size_t p = 0; p < wall_pairs.size(); ++p) {
+      const int a = wall_pairs[p][0], b = wall_pairs[p][1];
+      if (confining_factor_[a] == 0.0) continue;
+      const Vec& grad = pair_gradient_[offset + p];
+      const Vec direction = mode == 0 ? grad : Vec(correction_[a] * grad);
+      const Vec force = confining_factor_[a] * 2.0 * pressure / fields.density[a] *
+                        (particles_.mass[b] / fields.density[b]) * direction;
+      walls_[particles_.wall[b]].reaction -= particles_.mass[a] * force;
     }
   }
   if (settings_.damping) {
@@ -460,6 +500,19 @@ void Engine<D>::rates(const Fields& fields) {
   }
   if (settings_.gravity != 0.0) {
     for (std::size_t i = 0; i < soil; ++i) acceleration_[i][1] -= settings_.gravity;
+  }
+}
+
+template <int D>
+int Engine<D>::momentum_mode() const {
+  if (!settings_.kernel_correction) return 0;
+  switch (settings_.momentum_correction) {
+    case MomentumCorrection::particle:
+      return 1;
+    case MomentumCorrection::conservative:
+      return 2;
+    default:
+      return 0;
   }
 }
 

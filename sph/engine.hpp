@@ -29,6 +29,17 @@ namespace shearband::sph {
 
 enum class Integrator { leap_frog, rk4 };
 
+// Which kernel gradient the momentum equation and the confining term use when the kernel
+// correction of Eqs 3.22-3.23 is on (the velocity gradient always uses L_i grad W_ij):
+// `particle` is Eq 4.8 as written, the pair bracket (sigma_i + sigma_j) times L_i grad W_ij for
+// particle i and times L_j grad W_ji for j: the pair forces do not cancel once L_i != L_j, so
+// linear momentum is not conserved in disordered regions (shear bands). `conservative` uses
+// sigma_i L_i grad W_ij + sigma_j L_j grad W_ij, the negative adjoint of the corrected velocity
+// gradient: pair forces cancel and the stress power equals the work of the pair forces; the
+// confining term then uses (L_i + L_j)/2 grad W_ij, so that it still cancels the isotropic part
+// -sigma_c I of the stress exactly. `none` is the plain grad W_ij in both.
+enum class MomentumCorrection { particle, conservative, none };
+
 struct PhysicsSettings {
   KernelType kernel = KernelType::cubic_spline;
   double spacing = 0.0;          // initial particle spacing dx (m)
@@ -44,6 +55,7 @@ struct PhysicsSettings {
   bool damping = false;
   double damping_coefficient = 0.1;  // xi of Eq 4.9
   bool kernel_correction = false;
+  MomentumCorrection momentum_correction = MomentumCorrection::conservative;
   double gravity = 0.0;  // m/s2 along -y; 0 is off
   Integrator integrator = Integrator::leap_frog;
   double beta_max = 1.5;  // Eq 3.25
@@ -70,7 +82,10 @@ struct Wall {
   // the reaction of the soil on it and its mass.
   bool free_tangential = false;
   double mass = 0.0;
-  Vec reaction = Vec::Zero();  // force of the soil on the wall at the last rate evaluation (N)
+  // Force of the soil on the wall at the last rate evaluation (N), including the confining
+  // term's pair forces with the wall: with confinement it is the force in excess of the
+  // confining pressure (on a platen, the deviator times the area).
+  Vec reaction = Vec::Zero();
 };
 
 template <int D>
@@ -111,8 +126,9 @@ class Engine {
   const std::vector<Wall<D>>& walls() const { return walls_; }
   std::vector<Wall<D>>& walls() { return walls_; }
   const Model& model() const { return model_; }
-  // Velocity gradient and Shepard sum f_i (Eq 4.11) of every soil particle at the last rate
-  // evaluation.
+  // Velocity gradient and the surface index f_i of Eq 4.11 (the kernel sum over the neighbours,
+  // soil and wall, without the particle itself) of every soil particle at the last rate
+  // evaluation; f_i is computed only when the confinement is on.
   const std::vector<Mat>& velocity_gradient() const { return gradient_; }
   const std::vector<double>& shepard() const { return shepard_; }
   // Evaluates the rates at the current state without advancing (tests, diagnostics).
@@ -139,9 +155,11 @@ class Engine {
   void rates(const Fields& fields);
   template <bool Correction, bool Confinement>
   void kinematic_pass(const Fields& fields);
-  template <bool Viscosity, bool ArtificialStress, bool Correction>
+  // Correction: 0 plain gradient, 1 L_i grad W_ij per particle, 2 conservative.
+  template <bool Viscosity, bool ArtificialStress, int Correction>
   void momentum_pass(const Fields& fields);
   void particle_terms(const Fields& fields);
+  int momentum_mode() const;
   // The stress and internal variables after an increment dt of the current velocity gradient,
   // from `before`; accumulates the strain and the internal work when `commit`.
   void advance_state(const MaterialState* before, double dt, MaterialState* after);
@@ -173,14 +191,16 @@ class Engine {
   // Per-soil-particle rate results and helpers.
   std::vector<Vec> acceleration_;
   std::vector<double> density_rate_;
-  std::vector<Mat> gradient_;      // velocity gradient dv_a/dr_b
-  std::vector<Mat> correction_;    // L_i of Eq 3.23 (identity when off)
-  std::vector<Mat> moment_;        // sum V_j (r_j - r_i) (x) grad W_ij
-  std::vector<Mat> stress_plane_;  // in-plane stress block / rho^2
-  std::vector<Mat> artificial_;    // R_i of Eq 3.19
-  std::vector<Vec> truncation_;    // sum V_j grad W_ij (the confining term before scaling)
+  std::vector<Mat> gradient_;            // velocity gradient dv_a/dr_b
+  std::vector<Mat> correction_;          // L_i of Eq 3.23 (identity when off)
+  std::vector<Mat> moment_;              // sum V_j (r_j - r_i) (x) grad W_ij
+  std::vector<Mat> stress_plane_;        // in-plane stress block / rho^2
+  std::vector<Mat> artificial_;          // R_i of Eq 3.19
+  std::vector<Vec> truncation_;          // sum V_j grad W_ij (the confining term before scaling)
+  std::vector<Vec> partner_truncation_;  // sum V_j L_j grad W_ij (conservative correction)
   std::vector<double> shepard_;
   std::vector<double> confining_reference_;  // |l^0| of Eq 4.14
+  std::vector<double> confining_factor_;     // l^0 / l^n of Eq 4.13, 0 where the term is off
   // Integrator storage.
   std::vector<MaterialState> state_scratch_;
   std::vector<Vector6> increment_scratch_;

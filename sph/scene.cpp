@@ -96,6 +96,11 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   physics.damping = sph.boolean_or("damping", false);
   physics.damping_coefficient = sph.number_or("damping_coefficient", 0.1, Range::non_negative());
   physics.kernel_correction = sph.boolean_or("kernel_correction", true);
+  const std::string momentum =
+      sph.choice_or("momentum_correction", "conservative", {"particle", "conservative", "none"});
+  physics.momentum_correction = momentum == "particle"       ? MomentumCorrection::particle
+                                : momentum == "conservative" ? MomentumCorrection::conservative
+                                                             : MomentumCorrection::none;
   const bool gravity = sph.boolean_or("gravity", false);
   const double gravity_acceleration =
       sph.number_or("gravity_acceleration", 9.81, Range::non_negative());
@@ -290,46 +295,65 @@ Setup<D> build(const SceneSpec& spec) {
   return setup;
 }
 
-// Inclination of the shear bands from the horizontal (x axis), in degrees: among the 15 % most
-// strained particles of the central part of the specimen, every pair at least four spacings apart
-// votes for the inclination of the segment joining it, weighted by the product of the two
-// deviatoric strains; the most voted inclination (votes smoothed over +-3 degrees) is the band's.
-// Pairs along one band agree, pairs across bands scatter; folding the angle into [0, 90] lets
-// both branches of an X-shaped pattern vote together.
-double band_angle(const std::vector<double>& x, const std::vector<double>& y,
-                  const std::vector<double>& strain, double dx) {
-  if (strain.size() < 4) return 0.0;
+}  // namespace
+
+// A Hough transform on the strain-localised particles: the particles of the upper 20 % of the
+// deviatoric strain vote, with their strain above the cut as weight, for every line through them;
+// a line at inclination a is scored by the largest strain-weighted count of particles within one
+// bin (two spacings wide) of the projection on its normal. A band is a narrow strip of strained
+// particles, so at its inclination the projection piles up in one bin; an X-shaped pair of bands
+// scores at either branch's inclination (their angles are folded into [0, 90] together).
+double shear_band_angle(const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& strain, double spacing) {
+  if (strain.size() < 8 || spacing <= 0.0) return 0.0;
   std::vector<double> sorted = strain;
   std::sort(sorted.begin(), sorted.end());
-  const double cut = sorted[static_cast<std::size_t>(0.85 * (sorted.size() - 1))];
-  std::vector<std::size_t> chosen;
+  const double cut = sorted[static_cast<std::size_t>(0.8 * (sorted.size() - 1))];
+  const double top = sorted.back();
+  if (!(top > cut)) return 0.0;
+  std::vector<double> px, py, weight;
+  double cx = 0.0, cy = 0.0;
   for (std::size_t i = 0; i < strain.size(); ++i) {
-    if (strain[i] >= cut) chosen.push_back(i);
+    if (strain[i] <= cut) continue;
+    px.push_back(x[i]);
+    py.push_back(y[i]);
+    weight.push_back(strain[i] - cut);
+    cx += x[i];
+    cy += y[i];
   }
-  std::vector<double> votes(91, 0.0);
-  const double minimum = 4.0 * dx;
-  for (std::size_t a = 0; a < chosen.size(); ++a) {
-    for (std::size_t b = a + 1; b < chosen.size(); ++b) {
-      const std::size_t i = chosen[a], j = chosen[b];
-      const double along = std::abs(x[j] - x[i]), up = std::abs(y[j] - y[i]);
-      if (along * along + up * up < minimum * minimum) continue;
-      const long degree = std::lround(std::atan2(up, along) * 180.0 / kPi);
-      votes[degree] += strain[i] * strain[j];
+  cx /= px.size();
+  cy /= py.size();
+  double reach = 0.0;
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    reach = std::max(reach, std::hypot(px[k] - cx, py[k] - cy));
+  }
+  const double bin = 2.0 * spacing;
+  const int bins = 2 * static_cast<int>(std::ceil(reach / bin)) + 3;
+  std::vector<double> histogram(bins);
+  double best = -1.0, best_angle = 0.0;
+  for (int step = 0; step < 360; ++step) {  // inclinations 0 to 179.5 degrees
+    const double angle = 0.5 * step * kPi / 180.0;
+    const double nx = -std::sin(angle), ny = std::cos(angle);
+    std::fill(histogram.begin(), histogram.end(), 0.0);
+    for (std::size_t k = 0; k < px.size(); ++k) {
+      const double offset = (px[k] - cx) * nx + (py[k] - cy) * ny;
+      // Linear sharing between the two nearest bins keeps the score smooth in the angle.
+      const double position = offset / bin + 0.5 * (bins - 1);
+      const int low = static_cast<int>(std::floor(position));
+      const double share = position - low;
+      if (low >= 0 && low < bins) histogram[low] += weight[k] * (1.0 - share);
+      if (low + 1 >= 0 && low + 1 < bins) histogram[low + 1] += weight[k] * share;
     }
-  }
-  double best = -1.0;
-  int angle = 0;
-  for (int degree = 0; degree <= 90; ++degree) {
-    double score = 0.0;
-    for (int k = std::max(0, degree - 3); k <= std::min(90, degree + 3); ++k) score += votes[k];
+    const double score = *std::max_element(histogram.begin(), histogram.end());
     if (score > best) {
       best = score;
-      angle = degree;
+      best_angle = 0.5 * step;
     }
   }
-  return angle;
+  return best_angle <= 90.0 ? best_angle : 180.0 - best_angle;
 }
 
+namespace {
 class Progress {
  public:
   explicit Progress(bool enabled) : enabled_(enabled), terminal_(isatty(2)) {}
@@ -452,8 +476,10 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       const double area = volume / current_height;
       const double reaction =
           0.5 * (walls[setup.top].reaction[1] - walls[setup.bottom].reaction[1]);
-      const double axial_stress = reaction / area;
-      const double deviatoric = axial_stress - spec.confining_stress;
+      // The reaction holds the confining term's pair forces with the platen (engine.hpp), so it
+      // is the deviator force, as a triaxial cell's ram measures it.
+      const double deviatoric = reaction / area;
+      const double axial_stress = deviatoric + spec.confining_stress;
       const double volumetric = 1.0 - volume / initial_volume;
       if (deviatoric > peak) {
         peak = deviatoric;
@@ -489,7 +515,9 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   };
 
   Progress progress(options.progress);
-  engine.evaluate_rates();  // the platen reactions of the initial state
+  // The platen reactions of the initial state, with the platen at rest when it is ramped up.
+  if (loading_test && ramp_time > 0.0) engine.walls()[setup.top].velocity.setZero();
+  engine.evaluate_rates();
   record(false);
   if (spec.frames > 0) frame();
   const auto start = std::chrono::steady_clock::now();
@@ -556,7 +584,7 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       by.push_back(y[i]);
       bd.push_back(dev[i]);
     }
-    summary["shear_band_angle"] = band_angle(bx, by, bd, spec.physics.spacing);
+    summary["shear_band_angle"] = shear_band_angle(bx, by, bd, spec.physics.spacing);
     summary["confining_stress"] = spec.confining_stress;
     summary["cap"] = spec.free_cap ? "free" : "fixed";
     summary["max_kinetic_energy_ratio"] = max_ratio_after_start;

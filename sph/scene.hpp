@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "config/config.hpp"
 
@@ -24,5 +25,11 @@ nlohmann::json run_scene(Config& config, const RunOptions& options);
 // N = (1 + sin phi) / (1 - sin phi). Angles in radians.
 double mohr_coulomb_deviatoric_strength(double lateral_stress, double cohesion,
                                         double friction_angle);
+
+// Inclination (degrees from the x axis, folded into [0, 90]) of the dominant shear band among
+// particles at (x, y) with deviatoric strain `strain`, by a Hough transform on the most strained
+// 20 % (see scene.cpp); `spacing` is the particle spacing. 0 when nothing is localised.
+double shear_band_angle(const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& strain, double spacing);
 
 }  // namespace shearband::sph

@@ -1,0 +1,73 @@
+// The shear-band inclination estimator of the biaxial and triaxial scenes on synthetic particle
+// fields with a known band geometry: a single band and X-shaped pairs at inclinations spanning
+// the Roscoe (45 deg), Arthur (45 + phi/4 + psi/4) and Coulomb (45 + phi/2) values, on jittered
+// particles with background noise.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "sph/scene.hpp"
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+struct Field {
+  std::vector<double> x, y, strain;
+};
+
+// A 50 mm x 100 mm specimen on a 2 mm lattice, jittered by 0.3 dx, with a band of Gaussian
+// profile (half-width 3 mm, peak strain 0.4) along each given line through (0, centre) at the
+// given inclinations, on top of a uniform 0.02 strain with 0.01 noise.
+Field banded(const std::vector<double>& inclinations, double centre, unsigned seed) {
+  const double dx = 0.002;
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> jitter(-0.3 * dx, 0.3 * dx), noise(-0.01, 0.01);
+  Field field;
+  for (int row = 0; row < 50; ++row) {
+    for (int column = 0; column < 25; ++column) {
+      const double x = (column + 0.5) * dx - 0.025 + jitter(random);
+      const double y = (row + 0.5) * dx + jitter(random);
+      double strain = 0.02 + noise(random);
+      for (double degrees : inclinations) {
+        const double a = degrees * kPi / 180.0;
+        const double distance = -(x - 0.0) * std::sin(a) + (y - centre) * std::cos(a);
+        strain += 0.4 * std::exp(-0.5 * distance * distance / (0.003 * 0.003));
+      }
+      field.x.push_back(x);
+      field.y.push_back(y);
+      field.strain.push_back(strain);
+    }
+  }
+  return field;
+}
+}  // namespace
+
+TEST_CASE("shear band angle of a single synthetic band") {
+  for (double inclination : {35.0, 45.0, 52.6, 60.0, 127.4}) {
+    const Field field = banded({inclination}, 0.05, 3);
+    const double expected = inclination <= 90.0 ? inclination : 180.0 - inclination;
+    INFO("band at " << inclination << " deg");
+    CHECK(shearband::sph::shear_band_angle(field.x, field.y, field.strain, 0.002) ==
+          Approx(expected).margin(1.5));
+  }
+}
+
+TEST_CASE("shear band angle of a synthetic X-shaped pair of bands") {
+  // Both branches at +-theta crossing at mid-height (the fixed-cap pattern of thesis Fig 4.6),
+  // and crossing off centre.
+  for (double inclination : {45.0, 50.0, 55.0}) {
+    for (double centre : {0.05, 0.04}) {
+      const Field field = banded({inclination, 180.0 - inclination}, centre, 11);
+      INFO("X at " << inclination << " deg crossing at y = " << centre);
+      CHECK(shearband::sph::shear_band_angle(field.x, field.y, field.strain, 0.002) ==
+            Approx(inclination).margin(1.5));
+    }
+  }
+}
+
+TEST_CASE("shear band angle is zero without localisation") {
+  const Field field = banded({}, 0.05, 5);
+  std::vector<double> uniform(field.strain.size(), 0.01);
+  CHECK(shearband::sph::shear_band_angle(field.x, field.y, uniform, 0.002) == 0.0);
+}
