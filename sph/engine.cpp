@@ -175,6 +175,38 @@ Engine<D>::Engine(const PhysicsSettings& settings, const Model& model, Particles
   predicted_density_ = particles_.density;
   predicted_state_.assign(particles_.state.begin(), particles_.state.begin() + soil);
   density_moment_.assign(soil, Mat::Zero());
+  for (const auto& wall : walls_) any_interpolated_ = any_interpolated_ || wall.interpolated;
+  boundary_stress_.assign(particles_.size() - soil, Mat::Zero());
+  boundary_velocity_.assign(particles_.size() - soil, Vec::Zero());
+}
+
+template <int D>
+void Engine<D>::interpolate_boundary(const Fields& fields) {
+  const std::size_t soil = particles_.soil_count;
+  std::vector<double> weight(particles_.size() - soil, 0.0);
+  for (auto& value : boundary_stress_) value.setZero();
+  for (auto& value : boundary_velocity_) value.setZero();
+  const double support = kernel_.support();
+  for (const auto& pair : search_.wall_pairs()) {
+    const int a = pair[0], b = pair[1];
+    if (!walls_[particles_.wall[b]].interpolated) continue;
+    const double distance = (fields.position[a] - fields.position[b]).norm();
+    if (distance >= support) continue;
+    const double w = particles_.mass[a] / fields.density[a] * kernel_.value(distance);
+    weight[b - soil] += w;
+    boundary_stress_[b - soil] += w * plane_block<D>(fields.state[a].stress);
+    boundary_velocity_[b - soil] += w * fields.velocity[a];
+  }
+  for (std::size_t b = soil; b < particles_.size(); ++b) {
+    const Wall<D>& wall = walls_[particles_.wall[b]];
+    if (!wall.interpolated || weight[b - soil] <= 0.0) continue;
+    boundary_stress_[b - soil] /= weight[b - soil];  // Eq 3.29
+    const Vec relative = boundary_velocity_[b - soil] / weight[b - soil] - wall.velocity;
+    const Vec normal_part = relative.dot(wall.normal) * wall.normal;
+    const Vec tangential = relative - normal_part;
+    boundary_velocity_[b - soil] =
+        wall.velocity - normal_part + (wall.free_slip ? tangential : Vec(-tangential));
+  }
 }
 
 template <int D>
@@ -273,6 +305,19 @@ void Engine<D>::kinematic_pass(const Fields& fields) {
     const Vec grad = (derivative / distance) * r;
     pair_gradient_[offset + p] = grad;
     pair_value_[offset + p] = value;
+    const double volume_b_interpolated = mass[b] / fields.density[b];
+    if (wall.interpolated) {
+      pair_beta_[p] = 1.0;
+      const Mat outer = (boundary_velocity_[b - soil] - fields.velocity[a]) * grad.transpose();
+      gradient_[a] += volume_b_interpolated * outer;
+      density_moment_[a] += mass[b] * outer;
+      if constexpr (Correction) moment_[a] -= volume_b_interpolated * (r * grad.transpose());
+      if constexpr (Confinement) {
+        truncation_[a] += volume_b_interpolated * grad;
+        shepard_[a] += volume_b_interpolated * value;
+      }
+      continue;
+    }
     // Eq 3.25 with the distances of both particles to the wall interface.
     const double soil_distance = wall.side * (fields.position[a][wall.axis] - wall.plane);
     const double wall_distance = wall.side * (wall.plane - fields.position[b][wall.axis]);
@@ -374,20 +419,23 @@ void Engine<D>::momentum_pass(const Fields& fields) {
     // Eq 3.27 (no slip) or the mirrored stress of Eq 3.28 (free slip).
     const int image = particles_.mirror[b];
     const int source = image >= 0 ? image : a;  // a ghost carries its image's stress
-    const Mat wall_stress =
-        wall.free_slip ? mirrored<D>(stress_plane_[source], wall.axis) : stress_plane_[a];
+    const Mat wall_stress = wall.interpolated ? boundary_stress_[b - soil]
+                            : wall.free_slip  ? mirrored<D>(stress_plane_[source], wall.axis)
+                                              : stress_plane_[a];
     Mat bracket = (stress_plane_[a] + wall_stress) / (fields.density[a] * fields.density[b]);
     if constexpr (ArtificialStress) {
-      const Mat wall_artificial =
-          wall.free_slip ? mirrored<D>(artificial_[source], wall.axis) : artificial_[a];
+      const Mat wall_artificial = wall.free_slip && !wall.interpolated
+                                      ? mirrored<D>(artificial_[source], wall.axis)
+                                      : artificial_[a];
       bracket += std::pow(pair_value_[offset + p] * inverse_reference, exponent) *
                  (artificial_[a] + wall_artificial);
     }
     if constexpr (Viscosity) {
       const Vec r = fields.position[a] - fields.position[b];
       const Vec dv = fields.velocity[a] -
-                     (image >= 0 ? ghost_velocity(wall, fields.velocity[image])
-                                 : wall_velocity(wall, fields.velocity[a], pair_beta_[p]));
+                     (wall.interpolated ? boundary_velocity_[b - soil]
+                      : image >= 0      ? ghost_velocity(wall, fields.velocity[image])
+                                        : wall_velocity(wall, fields.velocity[a], pair_beta_[p]));
       bracket.diagonal().array() -= viscous(dv, r, 0.5 * (fields.density[a] + fields.density[b]));
     }
     Vec force;
@@ -418,6 +466,7 @@ void Engine<D>::particle_terms(const Fields& fields) {
 template <int D>
 void Engine<D>::rates(const Fields& fields) {
   search_.update(particles_.position, particles_.soil_count);
+  if (any_interpolated_) interpolate_boundary(fields);
   const bool correction = settings_.kernel_correction;
   const bool confinement = settings_.confinement;
   if (correction && confinement)

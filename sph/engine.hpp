@@ -86,6 +86,13 @@ struct Wall {
   // term's pair forces with the wall: with confinement it is the force in excess of the
   // confining pressure (on a platen, the deviator times the area).
   Vec reaction = Vec::Zero();
+  // Interpolation particles (§3.3.3) for a wall at an angle to the axes: `normal` (unit, into
+  // the soil) replaces `axis`/`plane`; each particle of the wall takes the Shepard-interpolated
+  // stress (Eq 3.29) and velocity of the soil around it, the velocity relative to the wall then
+  // mirrored: normal component reversed (no penetration) and the tangential one reversed (no
+  // slip) or kept (free slip).
+  bool interpolated = false;
+  Vec normal = Vec::Zero();
 };
 
 template <int D>
@@ -211,6 +218,11 @@ class Engine {
   std::vector<Vec> predicted_velocity_;
   std::vector<double> predicted_density_;
   std::vector<MaterialState> predicted_state_;
+  // Interpolation particles: Eq 3.29 stress and the mirrored velocity, per wall particle.
+  std::vector<Mat> boundary_stress_;
+  std::vector<Vec> boundary_velocity_;
+  bool any_interpolated_ = false;
+  void interpolate_boundary(const Fields& fields);
   std::vector<Mat> density_moment_;  // sum m_j (v_j - v_i) (x) grad W_ij (Eq 3.9)
   std::vector<Vec> rk_position_, rk_sum_velocity_, rk_sum_acceleration_;
   std::vector<double> rk_sum_density_, rk_sum_internal_;

@@ -15,6 +15,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <sstream>
 
 #include "models/errors.hpp"
@@ -44,6 +45,12 @@ struct SceneSpec {
   int frames = 10;
   bool plots = true;
   std::vector<double> measuring_points;
+  // A documented imperfection: every soil particle of the biaxial and triaxial specimens moved
+  // by up to `perturbation` dx along each axis (uniform, from the generator seeded by `seed`), so
+  // that a free cap can pick one band (thesis Fig 4.7) instead of the lattice's symmetric X.
+  double perturbation = 0.0;
+  unsigned seed = 1;
+  double band_strain = 0.03;  // axial strain at which shear_band_angle is measured
 };
 
 double deviatoric_strain(const Vector6& strain) {
@@ -139,6 +146,11 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
     }
   }
 
+  if (spec.type != SceneType::confined_disc) {
+    spec.perturbation = geometry.number_or("perturbation", 0.0, Range::closed(0.0, 0.25));
+    spec.seed = static_cast<unsigned>(geometry.integer_or("seed", 1, 0, 1000000000));
+  }
+
   ConfigSection loading = config.section("loading");
   spec.confining_stress = loading.number("confining_stress", Range::non_negative());
   physics.confinement = spec.confining_stress > 0.0;
@@ -154,6 +166,7 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
     spec.axial_strain = loading.number("axial_strain", Range::open(0.0, 0.5));
     spec.axial_velocity = loading.number_or("axial_velocity", 0.01, Range::positive());
     spec.ramp_fraction = loading.number_or("ramp_fraction", 0.02, Range{0.0, 1.0, false, true});
+    spec.band_strain = loading.number_or("band_strain", 0.03, Range::open(0.0, 0.5));
   }
 
   ConfigSection output = config.section_or_empty("output");
@@ -292,6 +305,15 @@ Setup<D> build(const SceneSpec& spec) {
       });
     }
   }
+  if (spec.perturbation > 0.0) {
+    std::mt19937 random(spec.seed);
+    const double scale = 2.0 * spec.perturbation * dx / double(std::mt19937::max());
+    auto& positions = setup.particles.position;
+    for (std::size_t i = 0; i < setup.particles.soil_count; ++i) {
+      for (int k = 0; k < D; ++k)
+        positions[i][k] += scale * double(random()) - spec.perturbation * dx;
+    }
+  }
   return setup;
 }
 
@@ -422,6 +444,20 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   const std::string dir = options.directory + "/";
   Setup<D> setup = build<D>(spec);
   const std::size_t soil = setup.particles.soil_count, total_particles = setup.particles.size();
+  // The measuring particle of thesis Fig 4.16: the soil particle nearest the specimen's centre.
+  std::size_t centre_particle = 0;
+  {
+    VecD<D> middle = VecD<D>::Zero();
+    middle[1] = 0.5 * spec.height;
+    double nearest = 1e300;
+    for (std::size_t i = 0; i < soil; ++i) {
+      const double distance = (setup.particles.position[i] - middle).squaredNorm();
+      if (distance < nearest) {
+        nearest = distance;
+        centre_particle = i;
+      }
+    }
+  }
   Engine<D> engine(spec.physics, model, std::move(setup.particles), std::move(setup.walls));
   const bool loading_test = spec.type != SceneType::confined_disc;
   // The platen speeds up linearly over the ramp (no shock wave at the start) and the run is
@@ -439,7 +475,8 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   history << std::setprecision(10);
   if (loading_test) {
     history << "time,axial_strain,deviatoric_stress,mean_stress,volumetric_strain,"
-               "kinetic_energy_ratio,axial_stress,lateral_stress,cap_velocity\n";
+               "kinetic_energy_ratio,axial_stress,lateral_stress,cap_velocity,centre_p,centre_q,"
+               "centre_lode,boundary_p,boundary_q,boundary_lode\n";
   } else {
     history << "time,mean_stress,in_plane_mean_stress,kinetic_energy,kinetic_energy_ratio\n";
   }
@@ -455,11 +492,12 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   std::vector<std::pair<double, std::string>> frames;
   auto record = [&](bool final_row) {
     const auto& particles = engine.particles();
-    double volume = 0.0, pressure = 0.0, plane = 0.0;
+    double volume = 0.0, pressure = 0.0, plane = 0.0, out_of_plane = 0.0;
     for (std::size_t i = 0; i < soil; ++i) {
       const double v = particles.mass[i] / particles.density[i];
       const Vector6& s = particles.state[i].stress;
       volume += v;
+      out_of_plane += v * s(2);
       pressure += v * (-(s(0) + s(1) + s(2)) / 3.0);
       plane += v * (D == 2 ? -(s(0) + s(1)) / 2.0 : -(s(0) + s(1) + s(2)) / 3.0);
     }
@@ -487,9 +525,20 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       }
       if (axial_strain > 0.1 * spec.axial_strain)
         max_ratio_after_start = std::max(max_ratio_after_start, ratio);
+      // Stress paths of Fig 4.16: the centre particle's invariants, and the boundary's from the
+      // platen stress and the confinement (in 2D with the specimen's mean sigma_zz).
+      const Invariants centre = invariants(particles.state[centre_particle].stress);
+      Vector6 boundary = Vector6::Zero();
+      boundary(0) = -spec.confining_stress;
+      boundary(1) = -axial_stress;
+      boundary(2) = D == 3 ? -spec.confining_stress : out_of_plane / volume;
+      const Invariants global = invariants(boundary);
+      constexpr double degrees = 180.0 / kPi;
       history << engine.time() << ',' << axial_strain << ',' << deviatoric << ',' << pressure << ','
               << volumetric << ',' << ratio << ',' << axial_stress << ',' << spec.confining_stress
-              << ',' << walls[setup.top].velocity[0] << '\n';
+              << ',' << walls[setup.top].velocity[0] << ',' << centre.p << ',' << centre.q << ','
+              << centre.lode * degrees << ',' << global.p << ',' << global.q << ','
+              << global.lode * degrees << '\n';
     } else {
       history << engine.time() << ',' << pressure << ',' << plane << ',' << kinetic << ',' << ratio
               << '\n';
@@ -514,6 +563,32 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
     frames.emplace_back(engine.time(), name);
   };
 
+  // Shear-band inclination of the deviatoric strain field in the x-y plane (in 3D among the
+  // particles of the central slice), away from the platens and the bulging free sides. It is
+  // measured at `band_strain` axial strain, while the bands are still distinct (thesis Fig 4.9a
+  // at 2 %), and again at the end, when the bands have thickened and crossed.
+  auto measure_band = [&](const std::vector<Wall<D>>& walls) {
+    const auto& particles = engine.particles();
+    std::vector<double> bx, by, bd;
+    const double margin = 2.0 * engine.kernel().support();
+    double centre = 0.0;
+    for (std::size_t i = 0; i < soil; ++i) centre += particles.position[i][0] / soil;
+    const double half_width = D == 2 ? 0.5 * spec.width : spec.radius;
+    const double bottom = walls[setup.bottom].plane, top = walls[setup.top].plane;
+    for (std::size_t i = 0; i < soil; ++i) {
+      const auto& r = particles.position[i];
+      if (D == 3 && std::abs(r[D - 1]) > spec.physics.spacing) continue;
+      if (r[1] < bottom + margin || r[1] > top - margin) continue;
+      if (std::abs(r[0] - centre) > 0.8 * half_width) continue;
+      bx.push_back(r[0]);
+      by.push_back(r[1]);
+      bd.push_back(deviatoric_strain(particles.strain[i]));
+    }
+    return shear_band_angle(bx, by, bd, spec.physics.spacing);
+  };
+  const double band_strain = std::min(spec.band_strain, spec.axial_strain);
+  double band_angle_at_strain = -1.0;
+
   Progress progress(options.progress);
   // The platen reactions of the initial state, with the platen at rest when it is ramped up.
   if (loading_test && ramp_time > 0.0) engine.walls()[setup.top].velocity.setZero();
@@ -529,6 +604,11 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       engine.walls()[setup.top].velocity[1] = -spec.axial_velocity * factor;
     }
     engine.step();
+    if (loading_test && band_angle_at_strain < 0.0) {
+      const auto& walls = engine.walls();
+      const double height = walls[setup.top].plane - walls[setup.bottom].plane;
+      if (1.0 - height / spec.height >= band_strain) band_angle_at_strain = measure_band(walls);
+    }
     if (step % history_every == 0 || step == steps) record(step == steps);
     if (spec.frames > 0 && (step % frame_every == 0 || step == steps) &&
         (frames.empty() || frames.back().first < engine.time())) {
@@ -570,21 +650,10 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   if (loading_test) {
     summary["peak_deviatoric_stress"] = peak;
     summary["axial_strain_at_peak"] = strain_at_peak;
-    // The band is looked for in the x-y plane; in 3D among the particles of the central slice.
-    std::vector<double> bx, by, bd;
-    const double margin = 2.0 * engine.kernel().support();
-    double centre = 0.0;
-    for (std::size_t i = 0; i < soil; ++i) centre += x[i] / soil;
-    const double half_width = D == 2 ? 0.5 * spec.width : spec.radius;
-    for (std::size_t i = 0; i < soil; ++i) {
-      if (D == 3 && std::abs(particles.position[i][D - 1]) > spec.physics.spacing) continue;
-      if (y[i] < margin || y[i] > spec.height * (1.0 - spec.axial_strain) - margin) continue;
-      if (std::abs(x[i] - centre) > 0.8 * half_width) continue;  // not the bulging free sides
-      bx.push_back(x[i]);
-      by.push_back(y[i]);
-      bd.push_back(dev[i]);
-    }
-    summary["shear_band_angle"] = shear_band_angle(bx, by, bd, spec.physics.spacing);
+    summary["shear_band_angle"] =
+        band_angle_at_strain >= 0.0 ? band_angle_at_strain : measure_band(engine.walls());
+    summary["shear_band_strain"] = band_strain;
+    summary["shear_band_angle_final"] = measure_band(engine.walls());
     summary["confining_stress"] = spec.confining_stress;
     summary["cap"] = spec.free_cap ? "free" : "fixed";
     summary["max_kinetic_energy_ratio"] = max_ratio_after_start;

@@ -149,3 +149,38 @@ TEST_CASE("P wave in a strip between free-slip walls travels at sqrt((K + 4G/3) 
           Approx(speed).epsilon(0.02));  // measured 1.5 % low at 12 particles per pulse width
   }
 }
+
+TEST_CASE("surface index of Eq 4.11 separates surface from interior particles (Eq 4.10)") {
+  // On a square lattice with h = 1.2 dx the neighbour sum f_i = sum_j V_j W_ij (j != i) is 0.47
+  // on a flat free edge and 0.68 inside (hand sums of the cubic spline), so the thesis threshold
+  // of 0.55 in 2D picks exactly the outermost particles.
+  const LinearElastic model(ElasticConstants::from_young_poisson(1e6, 0.25));
+  const double dx = 0.01;
+  const int n = 12;
+  Particles<2> particles;
+  for (int row = 0; row < n; ++row) {
+    for (int column = 0; column < n; ++column) {
+      particles.add(Eigen::Vector2d((column + 0.5) * dx, (row + 0.5) * dx), 1000.0 * dx * dx,
+                    1000.0, Vector6::Zero(), -1);
+    }
+  }
+  PhysicsSettings settings = basic_settings(dx);
+  settings.confinement = true;
+  settings.confining_pressure = 1e3;
+  Engine<2> engine(settings, model, particles, {});
+  engine.evaluate_rates();
+  const auto& index = engine.shepard();
+  for (int row = 0; row < n; ++row) {
+    for (int column = 0; column < n; ++column) {
+      const double f = index[row * n + column];
+      const bool edge = row == 0 || column == 0 || row == n - 1 || column == n - 1;
+      const bool inner = row >= 2 && column >= 2 && row < n - 2 && column < n - 2;
+      if (edge) CHECK(f <= 0.55);
+      if (inner) CHECK(f == Approx(0.684).margin(0.005));
+      if (edge && row != 0 && row != n - 1 && column != 0 && column != n - 1) continue;
+      if (edge && (row == 0 || row == n - 1) != (column == 0 || column == n - 1)) {
+        CHECK(f == Approx(0.469).margin(0.005));  // flat edge, away from the corners
+      }
+    }
+  }
+}

@@ -197,3 +197,70 @@ plots = false
     CHECK(summary["max_kinetic_energy_ratio"].get<double>() < 0.02);  // quasi-static
   }
 }
+
+namespace {
+const char* kTriaxial = R"(
+[scene]
+type = "triaxial"
+[material]
+model = "linear-elastic"
+E = 16.64e6
+nu = 0.3
+density = 1530.0
+[sph]
+spacing = 0.006
+courant = 0.2
+[geometry]
+radius = 0.025
+height = 0.1
+[loading]
+confining_stress = 50.0e3
+cap = "free"
+axial_strain = 0.004
+axial_velocity = 0.05
+[output]
+frames = 0
+plots = false
+)";
+}  // namespace
+
+TEST_CASE("elastic triaxial cylinder follows q = E eps_a and reads q = 0 at rest") {
+  // Thesis §4.4.2 geometry with a linear-elastic soil: under a constant lateral confinement
+  // (Eq 4.8 in 3D) and a free cap, q = E eps_a. The platen reaction includes the confining term's
+  // pair forces with the platen, so the isotropic initial state reads exactly q = 0.
+  const nlohmann::json summary = run(kTriaxial, "triaxial_elastic");
+  INFO(summary.dump());
+  const double strain = summary["axial_strain_at_peak"].get<double>();
+  CHECK(strain == Approx(0.004).epsilon(0.03));
+  CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(16.64e6 * strain).epsilon(0.02));
+  std::ifstream history(output_folder("triaxial_elastic") + "/history.csv");
+  std::string header, first;
+  std::getline(history, header);
+  std::getline(history, first);
+  // Fig 4.16: stress paths of the centre particle and of the boundary.
+  CHECK(header.find("centre_p,centre_q,centre_lode,boundary_p,boundary_q,boundary_lode") !=
+        std::string::npos);
+  const double at_rest = std::stod(first.substr(first.find(',', first.find(',') + 1) + 1));
+  CHECK(std::abs(at_rest) < 1e-6 * 50.0e3);
+}
+
+TEST_CASE("Mohr-Coulomb triaxial peak matches the closed-form triaxial strength") {
+  // Thesis §4.4.2 (Table 4.1 soil, nu = 0.3 assumed): on the compression meridian
+  // sigma_2 = sigma_3 = sigma_c, q = (2 sigma_c sin phi + 2 c cos phi) / (1 - sin phi) =
+  // 132.8 kPa at 50 kPa; the issue asks for the peak within 3 %.
+  std::string text = kTriaxial;
+  auto replace = [&](const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace(
+      "model = \"linear-elastic\"",
+      "model = \"mohr-coulomb\"\ncohesion = 8.5e3\nfriction_angle = 30.5\ndilation_angle = 0.0");
+  replace("spacing = 0.006", "spacing = 0.007");
+  replace("cap = \"free\"", "cap = \"fixed\"");
+  replace("axial_strain = 0.004", "axial_strain = 0.014");
+  const nlohmann::json summary = run(text, "triaxial_mc");
+  INFO(summary.dump());
+  const double strength =
+      sph::mohr_coulomb_deviatoric_strength(50.0e3, 8.5e3, 30.5 * 3.14159265358979323846 / 180.0);
+  CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(strength).epsilon(0.03));
+}
