@@ -146,6 +146,12 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
     }
   }
 
+  // The lattice has a whole number of spacings: the platens sit on its faces, so the specimen's
+  // width and height are those of the lattice (a 1 mm gap under the top platen at dx = 3 mm
+  // otherwise).
+  const double dx = physics.spacing;
+  if (spec.type == SceneType::biaxial) spec.width = std::lround(spec.width / dx) * dx;
+  if (spec.type != SceneType::confined_disc) spec.height = std::lround(spec.height / dx) * dx;
   if (spec.type != SceneType::confined_disc) {
     spec.perturbation = geometry.number_or("perturbation", 0.0, Range::closed(0.0, 0.25));
     spec.seed = static_cast<unsigned>(geometry.integer_or("seed", 1, 0, 1000000000));
@@ -655,6 +661,7 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
     summary["shear_band_strain"] = band_strain;
     summary["shear_band_angle_final"] = measure_band(engine.walls());
     summary["confining_stress"] = spec.confining_stress;
+    summary["specimen_height"] = spec.height;  // of the lattice (a whole number of spacings)
     summary["cap"] = spec.free_cap ? "free" : "fixed";
     summary["max_kinetic_energy_ratio"] = max_ratio_after_start;
     summary["final_kinetic_energy_ratio"] = last_ratio;
