@@ -100,6 +100,9 @@ Eigen::Matrix<double, D, 1> ghost_velocity(const Wall<D>& wall,
 }
 
 template <int D>
+constexpr double kMinimumMomentDeterminant = D == 2 ? 0.09 : 0.027;  // 0.3^D
+
+template <int D>
 Eigen::Matrix<double, D, D> plane_block(const Vector6& stress) {
   return tensor_from_mandel(stress).topLeftCorner<D, D>();
 }
@@ -340,9 +343,13 @@ void Engine<D>::kinematic_pass(const Fields& fields) {
   }
   for (std::size_t i = 0; i < soil; ++i) {
     if constexpr (Correction) {
-      // Eq 3.23; a particle with too few neighbours for an invertible moment keeps plain SPH.
+      // Eq 3.23. The moment is the identity for a full kernel, about diag(1, 0.5) on a flat
+      // surface and diag(0.5, 0.5) at a corner; a particle nearly cut off from the soil (a few
+      // neighbours on one side) has a nearly singular moment whose inverse would multiply its
+      // forces without bound, so below a geometric-mean eigenvalue of 0.3 it keeps plain SPH.
       const double determinant = moment_[i].determinant();
-      correction_[i] = std::abs(determinant) > 1e-6 ? Mat(moment_[i].inverse()) : Mat::Identity();
+      correction_[i] =
+          determinant > kMinimumMomentDeterminant<D> ? Mat(moment_[i].inverse()) : Mat::Identity();
       gradient_[i] = gradient_[i] * correction_[i].transpose();
       density_rate_[i] = -(density_moment_[i] * correction_[i].transpose()).trace();  // Eq 3.9
     } else {

@@ -230,18 +230,23 @@ TEST_CASE("elastic triaxial cylinder follows q = E eps_a and reads q = 0 at rest
   // pair forces with the platen, so the isotropic initial state reads exactly q = 0.
   const nlohmann::json summary = run(kTriaxial, "triaxial_elastic");
   INFO(summary.dump());
-  const double strain = summary["axial_strain_at_peak"].get<double>();
-  CHECK(strain == Approx(0.004).epsilon(0.03));
-  CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(16.64e6 * strain).epsilon(0.02));
   std::ifstream history(output_folder("triaxial_elastic") + "/history.csv");
-  std::string header, first;
+  std::string header, line, first, last;
   std::getline(history, header);
   std::getline(history, first);
+  while (std::getline(history, line)) last = line;
   // Fig 4.16: stress paths of the centre particle and of the boundary.
   CHECK(header.find("centre_p,centre_q,centre_lode,boundary_p,boundary_q,boundary_lode") !=
         std::string::npos);
-  const double at_rest = std::stod(first.substr(first.find(',', first.find(',') + 1) + 1));
-  CHECK(std::abs(at_rest) < 1e-6 * 50.0e3);
+  auto column = [](const std::string& row, int index) {
+    std::size_t start = 0;
+    for (int k = 0; k < index; ++k) start = row.find(',', start) + 1;
+    return std::stod(row.substr(start));
+  };
+  CHECK(std::abs(column(first, 2)) < 1e-6 * 50.0e3);
+  const double strain = column(last, 1);
+  CHECK(strain == Approx(0.004).epsilon(0.01));
+  CHECK(column(last, 2) == Approx(16.64e6 * strain).epsilon(0.02));
 }
 
 TEST_CASE("Mohr-Coulomb triaxial peak matches the closed-form triaxial strength") {
