@@ -15,6 +15,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <sstream>
 
 #include "models/errors.hpp"
@@ -45,6 +46,12 @@ struct SceneSpec {
   int frames = 10;
   bool plots = true;
   std::vector<double> measuring_points;
+  // A documented imperfection: every soil particle of the biaxial and triaxial specimens moved
+  // by up to `perturbation` dx along each axis (uniform, from the generator seeded by `seed`), so
+  // that a free cap can pick one band (thesis Fig 4.7) instead of the lattice's symmetric X.
+  double perturbation = 0.0;
+  unsigned seed = 1;
+  double band_strain = 0.03;  // axial strain at which shear_band_angle is measured
 };
 
 double deviatoric_strain(const Vector6& strain) {
@@ -98,6 +105,11 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   physics.damping = sph.boolean_or("damping", false);
   physics.damping_coefficient = sph.number_or("damping_coefficient", 0.1, Range::non_negative());
   physics.kernel_correction = sph.boolean_or("kernel_correction", true);
+  const std::string momentum =
+      sph.choice_or("momentum_correction", "conservative", {"particle", "conservative", "none"});
+  physics.momentum_correction = momentum == "particle"       ? MomentumCorrection::particle
+                                : momentum == "conservative" ? MomentumCorrection::conservative
+                                                             : MomentumCorrection::none;
   const bool gravity = sph.boolean_or("gravity", false);
   const double gravity_acceleration =
       sph.number_or("gravity_acceleration", 9.81, Range::non_negative());
@@ -136,6 +148,17 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
     }
   }
 
+  // The lattice has a whole number of spacings: the platens sit on its faces, so the specimen's
+  // width and height are those of the lattice (a 1 mm gap under the top platen at dx = 3 mm
+  // otherwise).
+  const double dx = physics.spacing;
+  if (spec.type == SceneType::biaxial) spec.width = std::lround(spec.width / dx) * dx;
+  if (spec.type != SceneType::confined_disc) spec.height = std::lround(spec.height / dx) * dx;
+  if (spec.type != SceneType::confined_disc) {
+    spec.perturbation = geometry.number_or("perturbation", 0.0, Range::closed(0.0, 0.25));
+    spec.seed = static_cast<unsigned>(geometry.integer_or("seed", 1, 0, 1000000000));
+  }
+
   ConfigSection loading = config.section("loading");
   spec.confining_stress = loading.number("confining_stress", Range::non_negative());
   physics.confinement = spec.confining_stress > 0.0;
@@ -151,6 +174,7 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
     spec.axial_strain = loading.number("axial_strain", Range::open(0.0, 0.5));
     spec.axial_velocity = loading.number_or("axial_velocity", 0.01, Range::positive());
     spec.ramp_fraction = loading.number_or("ramp_fraction", 0.02, Range{0.0, 1.0, false, true});
+    spec.band_strain = loading.number_or("band_strain", 0.03, Range::open(0.0, 0.5));
   }
 
   ConfigSection output = config.section_or_empty("output");
@@ -289,49 +313,77 @@ Setup<D> build(const SceneSpec& spec) {
       });
     }
   }
+  if (spec.perturbation > 0.0) {
+    std::mt19937 random(spec.seed);
+    const double scale = 2.0 * spec.perturbation * dx / double(std::mt19937::max());
+    auto& positions = setup.particles.position;
+    for (std::size_t i = 0; i < setup.particles.soil_count; ++i) {
+      for (int k = 0; k < D; ++k)
+        positions[i][k] += scale * double(random()) - spec.perturbation * dx;
+    }
+  }
   return setup;
 }
 
-// Inclination of the shear bands from the horizontal (x axis), in degrees: among the 15 % most
-// strained particles of the central part of the specimen, every pair at least four spacings apart
-// votes for the inclination of the segment joining it, weighted by the product of the two
-// deviatoric strains; the most voted inclination (votes smoothed over +-3 degrees) is the band's.
-// Pairs along one band agree, pairs across bands scatter; folding the angle into [0, 90] lets
-// both branches of an X-shaped pattern vote together.
-double band_angle(const std::vector<double>& x, const std::vector<double>& y,
-                  const std::vector<double>& strain, double dx) {
-  if (strain.size() < 4) return 0.0;
+}  // namespace
+
+// A Hough transform on the strain-localised particles: the particles of the upper 20 % of the
+// deviatoric strain vote, with their strain above the cut as weight, for every line through them;
+// a line at inclination a is scored by the largest strain-weighted count of particles within one
+// bin (two spacings wide) of the projection on its normal. A band is a narrow strip of strained
+// particles, so at its inclination the projection piles up in one bin; an X-shaped pair of bands
+// scores at either branch's inclination (their angles are folded into [0, 90] together).
+double shear_band_angle(const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& strain, double spacing) {
+  if (strain.size() < 8 || spacing <= 0.0) return 0.0;
   std::vector<double> sorted = strain;
   std::sort(sorted.begin(), sorted.end());
-  const double cut = sorted[static_cast<std::size_t>(0.85 * (sorted.size() - 1))];
-  std::vector<std::size_t> chosen;
+  const double cut = sorted[static_cast<std::size_t>(0.8 * (sorted.size() - 1))];
+  const double top = sorted.back();
+  if (!(top > cut)) return 0.0;
+  std::vector<double> px, py, weight;
+  double cx = 0.0, cy = 0.0;
   for (std::size_t i = 0; i < strain.size(); ++i) {
-    if (strain[i] >= cut) chosen.push_back(i);
+    if (strain[i] <= cut) continue;
+    px.push_back(x[i]);
+    py.push_back(y[i]);
+    weight.push_back(strain[i] - cut);
+    cx += x[i];
+    cy += y[i];
   }
-  std::vector<double> votes(91, 0.0);
-  const double minimum = 4.0 * dx;
-  for (std::size_t a = 0; a < chosen.size(); ++a) {
-    for (std::size_t b = a + 1; b < chosen.size(); ++b) {
-      const std::size_t i = chosen[a], j = chosen[b];
-      const double along = std::abs(x[j] - x[i]), up = std::abs(y[j] - y[i]);
-      if (along * along + up * up < minimum * minimum) continue;
-      const long degree = std::lround(std::atan2(up, along) * 180.0 / kPi);
-      votes[degree] += strain[i] * strain[j];
+  cx /= px.size();
+  cy /= py.size();
+  double reach = 0.0;
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    reach = std::max(reach, std::hypot(px[k] - cx, py[k] - cy));
+  }
+  const double bin = 2.0 * spacing;
+  const int bins = 2 * static_cast<int>(std::ceil(reach / bin)) + 3;
+  std::vector<double> histogram(bins);
+  double best = -1.0, best_angle = 0.0;
+  for (int step = 0; step < 360; ++step) {  // inclinations 0 to 179.5 degrees
+    const double angle = 0.5 * step * kPi / 180.0;
+    const double nx = -std::sin(angle), ny = std::cos(angle);
+    std::fill(histogram.begin(), histogram.end(), 0.0);
+    for (std::size_t k = 0; k < px.size(); ++k) {
+      const double offset = (px[k] - cx) * nx + (py[k] - cy) * ny;
+      // Linear sharing between the two nearest bins keeps the score smooth in the angle.
+      const double position = offset / bin + 0.5 * (bins - 1);
+      const int low = static_cast<int>(std::floor(position));
+      const double share = position - low;
+      if (low >= 0 && low < bins) histogram[low] += weight[k] * (1.0 - share);
+      if (low + 1 >= 0 && low + 1 < bins) histogram[low + 1] += weight[k] * share;
     }
-  }
-  double best = -1.0;
-  int angle = 0;
-  for (int degree = 0; degree <= 90; ++degree) {
-    double score = 0.0;
-    for (int k = std::max(0, degree - 3); k <= std::min(90, degree + 3); ++k) score += votes[k];
+    const double score = *std::max_element(histogram.begin(), histogram.end());
     if (score > best) {
       best = score;
-      angle = degree;
+      best_angle = 0.5 * step;
     }
   }
-  return angle;
+  return best_angle <= 90.0 ? best_angle : 180.0 - best_angle;
 }
 
+namespace {
 class Progress {
  public:
   explicit Progress(bool enabled) : enabled_(enabled), terminal_(isatty(2)) {}
@@ -400,6 +452,20 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   const std::string dir = options.directory + "/";
   Setup<D> setup = build<D>(spec);
   const std::size_t soil = setup.particles.soil_count, total_particles = setup.particles.size();
+  // The measuring particle of thesis Fig 4.16: the soil particle nearest the specimen's centre.
+  std::size_t centre_particle = 0;
+  {
+    VecD<D> middle = VecD<D>::Zero();
+    middle[1] = 0.5 * spec.height;
+    double nearest = 1e300;
+    for (std::size_t i = 0; i < soil; ++i) {
+      const double distance = (setup.particles.position[i] - middle).squaredNorm();
+      if (distance < nearest) {
+        nearest = distance;
+        centre_particle = i;
+      }
+    }
+  }
   Engine<D> engine(spec.physics, model, std::move(setup.particles), std::move(setup.walls));
   const bool loading_test = spec.type != SceneType::confined_disc;
   // The platen speeds up linearly over the ramp (no shock wave at the start) and the run is
@@ -417,7 +483,8 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   history << std::setprecision(10);
   if (loading_test) {
     history << "time,axial_strain,deviatoric_stress,mean_stress,volumetric_strain,"
-               "kinetic_energy_ratio,axial_stress,lateral_stress,cap_velocity\n";
+               "kinetic_energy_ratio,axial_stress,lateral_stress,cap_velocity,centre_p,centre_q,"
+               "centre_lode,boundary_p,boundary_q,boundary_lode\n";
   } else {
     history << "time,mean_stress,in_plane_mean_stress,kinetic_energy,kinetic_energy_ratio\n";
   }
@@ -433,11 +500,12 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   std::vector<std::pair<double, std::string>> frames;
   auto record = [&](bool final_row) {
     const auto& particles = engine.particles();
-    double volume = 0.0, pressure = 0.0, plane = 0.0;
+    double volume = 0.0, pressure = 0.0, plane = 0.0, out_of_plane = 0.0;
     for (std::size_t i = 0; i < soil; ++i) {
       const double v = particles.mass[i] / particles.density[i];
       const Vector6& s = particles.state[i].stress;
       volume += v;
+      out_of_plane += v * s(2);
       pressure += v * (-(s(0) + s(1) + s(2)) / 3.0);
       plane += v * (D == 2 ? -(s(0) + s(1)) / 2.0 : -(s(0) + s(1) + s(2)) / 3.0);
     }
@@ -454,8 +522,10 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       const double area = volume / current_height;
       const double reaction =
           0.5 * (walls[setup.top].reaction[1] - walls[setup.bottom].reaction[1]);
-      const double axial_stress = reaction / area;
-      const double deviatoric = axial_stress - spec.confining_stress;
+      // The reaction holds the confining term's pair forces with the platen (engine.hpp), so it
+      // is the deviator force, as a triaxial cell's ram measures it.
+      const double deviatoric = reaction / area;
+      const double axial_stress = deviatoric + spec.confining_stress;
       const double volumetric = 1.0 - volume / initial_volume;
       if (deviatoric > peak) {
         peak = deviatoric;
@@ -463,9 +533,20 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       }
       if (axial_strain > 0.1 * spec.axial_strain)
         max_ratio_after_start = std::max(max_ratio_after_start, ratio);
+      // Stress paths of Fig 4.16: the centre particle's invariants, and the boundary's from the
+      // platen stress and the confinement (in 2D with the specimen's mean sigma_zz).
+      const Invariants centre = invariants(particles.state[centre_particle].stress);
+      Vector6 boundary = Vector6::Zero();
+      boundary(0) = -spec.confining_stress;
+      boundary(1) = -axial_stress;
+      boundary(2) = D == 3 ? -spec.confining_stress : out_of_plane / volume;
+      const Invariants global = invariants(boundary);
+      constexpr double degrees = 180.0 / kPi;
       history << engine.time() << ',' << axial_strain << ',' << deviatoric << ',' << pressure << ','
               << volumetric << ',' << ratio << ',' << axial_stress << ',' << spec.confining_stress
-              << ',' << walls[setup.top].velocity[0] << '\n';
+              << ',' << walls[setup.top].velocity[0] << ',' << centre.p << ',' << centre.q << ','
+              << centre.lode * degrees << ',' << global.p << ',' << global.q << ','
+              << global.lode * degrees << '\n';
     } else {
       history << engine.time() << ',' << pressure << ',' << plane << ',' << kinetic << ',' << ratio
               << '\n';
@@ -490,8 +571,36 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
     frames.emplace_back(engine.time(), name);
   };
 
+  // Shear-band inclination of the deviatoric strain field in the x-y plane (in 3D among the
+  // particles of the central slice), away from the platens and the bulging free sides. It is
+  // measured at `band_strain` axial strain, while the bands are still distinct (thesis Fig 4.9a
+  // at 2 %), and again at the end, when the bands have thickened and crossed.
+  auto measure_band = [&](const std::vector<Wall<D>>& walls) {
+    const auto& particles = engine.particles();
+    std::vector<double> bx, by, bd;
+    const double margin = 2.0 * engine.kernel().support();
+    double centre = 0.0;
+    for (std::size_t i = 0; i < soil; ++i) centre += particles.position[i][0] / soil;
+    const double half_width = D == 2 ? 0.5 * spec.width : spec.radius;
+    const double bottom = walls[setup.bottom].plane, top = walls[setup.top].plane;
+    for (std::size_t i = 0; i < soil; ++i) {
+      const auto& r = particles.position[i];
+      if (D == 3 && std::abs(r[D - 1]) > spec.physics.spacing) continue;
+      if (r[1] < bottom + margin || r[1] > top - margin) continue;
+      if (std::abs(r[0] - centre) > 0.8 * half_width) continue;
+      bx.push_back(r[0]);
+      by.push_back(r[1]);
+      bd.push_back(deviatoric_strain(particles.strain[i]));
+    }
+    return shear_band_angle(bx, by, bd, spec.physics.spacing);
+  };
+  const double band_strain = std::min(spec.band_strain, spec.axial_strain);
+  double band_angle_at_strain = -1.0;
+
   Progress progress(options.progress);
-  engine.evaluate_rates();  // the platen reactions of the initial state
+  // The platen reactions of the initial state, with the platen at rest when it is ramped up.
+  if (loading_test && ramp_time > 0.0) engine.walls()[setup.top].velocity.setZero();
+  engine.evaluate_rates();
   record(false);
   if (spec.frames > 0) frame();
   const auto start = std::chrono::steady_clock::now();
@@ -503,6 +612,11 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       engine.walls()[setup.top].velocity[1] = -spec.axial_velocity * factor;
     }
     engine.step();
+    if (loading_test && band_angle_at_strain < 0.0) {
+      const auto& walls = engine.walls();
+      const double height = walls[setup.top].plane - walls[setup.bottom].plane;
+      if (1.0 - height / spec.height >= band_strain) band_angle_at_strain = measure_band(walls);
+    }
     if (step % history_every == 0 || step == steps) record(step == steps);
     if (spec.frames > 0 && (step % frame_every == 0 || step == steps) &&
         (frames.empty() || frames.back().first < engine.time())) {
@@ -544,22 +658,12 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   if (loading_test) {
     summary["peak_deviatoric_stress"] = peak;
     summary["axial_strain_at_peak"] = strain_at_peak;
-    // The band is looked for in the x-y plane; in 3D among the particles of the central slice.
-    std::vector<double> bx, by, bd;
-    const double margin = 2.0 * engine.kernel().support();
-    double centre = 0.0;
-    for (std::size_t i = 0; i < soil; ++i) centre += x[i] / soil;
-    const double half_width = D == 2 ? 0.5 * spec.width : spec.radius;
-    for (std::size_t i = 0; i < soil; ++i) {
-      if (D == 3 && std::abs(particles.position[i][D - 1]) > spec.physics.spacing) continue;
-      if (y[i] < margin || y[i] > spec.height * (1.0 - spec.axial_strain) - margin) continue;
-      if (std::abs(x[i] - centre) > 0.8 * half_width) continue;  // not the bulging free sides
-      bx.push_back(x[i]);
-      by.push_back(y[i]);
-      bd.push_back(dev[i]);
-    }
-    summary["shear_band_angle"] = band_angle(bx, by, bd, spec.physics.spacing);
+    summary["shear_band_angle"] =
+        band_angle_at_strain >= 0.0 ? band_angle_at_strain : measure_band(engine.walls());
+    summary["shear_band_strain"] = band_strain;
+    summary["shear_band_angle_final"] = measure_band(engine.walls());
     summary["confining_stress"] = spec.confining_stress;
+    summary["specimen_height"] = spec.height;  // of the lattice (a whole number of spacings)
     summary["cap"] = spec.free_cap ? "free" : "fixed";
     summary["max_kinetic_energy_ratio"] = max_ratio_after_start;
     summary["final_kinetic_energy_ratio"] = last_ratio;
