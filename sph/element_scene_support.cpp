@@ -128,27 +128,6 @@ void write_frame(const Engine<2>& engine, const std::string& path) {
 }
 }  // namespace
 
-PhysicsSettings read_element_physics(ConfigSection& sph, double density) {
-  PhysicsSettings physics;
-  physics.density = density;
-  physics.spacing = sph.number("spacing", Range::positive());
-  const std::string kernel =
-      sph.choice_or("kernel", "cubic-spline", {"cubic-spline", "wendland-c2"});
-  physics.kernel = kernel == "cubic-spline" ? KernelType::cubic_spline : KernelType::wendland_c2;
-  physics.smoothing_ratio =
-      sph.number_or("smoothing_ratio", 1.2, stable_smoothing_range(physics.kernel));
-  physics.courant = sph.number_or("courant", 0.1, Range{0.0, 1.0, true, false});
-  physics.artificial_viscosity = sph.boolean_or("artificial_viscosity", true);
-  physics.viscosity_alpha = sph.number_or("alpha", 0.1, Range::non_negative());
-  physics.viscosity_beta = sph.number_or("beta", 0.1, Range::non_negative());
-  physics.kernel_correction = sph.boolean_or("kernel_correction", true);
-  physics.integrator = sph.choice_or("integrator", "leap-frog", {"leap-frog", "rk4"}) == "rk4"
-                           ? Integrator::rk4
-                           : Integrator::leap_frog;
-  physics.beta_max = sph.number_or("beta_max", 1.5, Range::closed(1.0, 2.0));
-  return physics;
-}
-
 PhysicsSettings read_element_head(Config& config, const char* type, std::unique_ptr<Model>& model) {
   ConfigSection scene = config.section("scene");
   scene.choice("type", {type});
@@ -161,7 +140,7 @@ PhysicsSettings read_element_head(Config& config, const char* type, std::unique_
   model = make_model(material, integration);
   const double density = material.number("density", Range::positive());
   ConfigSection sph = config.section("sph");
-  return read_element_physics(sph, density);
+  return read_sph_physics(sph, density, 2);
 }
 
 ElementOutput read_element_output(Config& config) {

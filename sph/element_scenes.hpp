@@ -21,10 +21,6 @@ namespace shearband::sph {
 nlohmann::json run_simple_shear(Config& config, const RunOptions& options);
 nlohmann::json run_element_test(Config& config, const RunOptions& options);
 
-// The [sph] keys of every scene (spacing, kernel, smoothing_ratio, courant, artificial viscosity,
-// kernel correction, integrator), with the checks of sph/scene.cpp.
-PhysicsSettings read_element_physics(ConfigSection& sph, double density);
-
 // The head every element scene file shares: [scene] type (must be `type`) and dimension 2, the
 // [material] model and density, and the [sph] keys.
 PhysicsSettings read_element_head(Config& config, const char* type, std::unique_ptr<Model>& model);

@@ -26,6 +26,47 @@
 
 namespace shearband::sph {
 
+PhysicsSettings read_sph_physics(ConfigSection& sph, double density, int dimension) {
+  PhysicsSettings physics;
+  physics.density = density;
+  physics.spacing = sph.number("spacing", Range::positive());
+  const std::string kernel =
+      sph.choice_or("kernel", "cubic-spline", {"cubic-spline", "wendland-c2"});
+  physics.kernel = kernel == "cubic-spline" ? KernelType::cubic_spline : KernelType::wendland_c2;
+  physics.smoothing_ratio =
+      sph.number_or("smoothing_ratio", 1.2, stable_smoothing_range(physics.kernel));
+  physics.courant = sph.number_or("courant", 0.1, Range{0.0, 1.0, true, false});
+  physics.artificial_viscosity = sph.boolean_or("artificial_viscosity", true);
+  physics.viscosity_alpha = sph.number_or("alpha", 0.1, Range::non_negative());
+  physics.viscosity_beta = sph.number_or("beta", 0.1, Range::non_negative());
+  physics.artificial_stress = sph.boolean_or("artificial_stress", false);
+  physics.artificial_stress_factor =
+      sph.number_or("artificial_stress_factor", 0.3, Range::non_negative());
+  physics.artificial_stress_exponent =
+      sph.number_or("artificial_stress_exponent", 2.55, Range::positive());
+  physics.damping = sph.boolean_or("damping", false);
+  physics.damping_coefficient = sph.number_or("damping_coefficient", 0.1, Range::non_negative());
+  physics.kernel_correction = sph.boolean_or("kernel_correction", true);
+  const std::string momentum =
+      sph.choice_or("momentum_correction", "conservative", {"particle", "conservative", "none"});
+  physics.momentum_correction = momentum == "particle"       ? MomentumCorrection::particle
+                                : momentum == "conservative" ? MomentumCorrection::conservative
+                                                             : MomentumCorrection::none;
+  const bool gravity = sph.boolean_or("gravity", false);
+  const double gravity_acceleration =
+      sph.number_or("gravity_acceleration", 9.81, Range::non_negative());
+  physics.gravity = gravity ? gravity_acceleration : 0.0;
+  physics.integrator = sph.choice_or("integrator", "leap-frog", {"leap-frog", "rk4"}) == "rk4"
+                           ? Integrator::rk4
+                           : Integrator::leap_frog;
+  physics.beta_max = sph.number_or("beta_max", 1.5, Range::closed(1.0, 2.0));
+  physics.surface_detector = sph.boolean_or("surface_detector", false);
+  physics.surface_threshold =
+      sph.number_or("surface_threshold", dimension == 2 ? 0.55 : 0.70, Range::open(0.0, 1.0));
+  physics.magnitude_correction = sph.boolean_or("magnitude_correction", true);
+  return physics;
+}
+
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
@@ -84,44 +125,10 @@ SceneSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   ConfigSection integration = config.section_or_empty("integration");
   model = make_model(material, integration);
   PhysicsSettings& physics = spec.physics;
-  physics.density = material.number("density", Range::positive());
 
   ConfigSection sph = config.section("sph");
-  physics.spacing = sph.number("spacing", Range::positive());
-  const std::string kernel =
-      sph.choice_or("kernel", "cubic-spline", {"cubic-spline", "wendland-c2"});
-  physics.kernel = kernel == "cubic-spline" ? KernelType::cubic_spline : KernelType::wendland_c2;
-  physics.smoothing_ratio =
-      sph.number_or("smoothing_ratio", 1.2, stable_smoothing_range(physics.kernel));
-  physics.courant = sph.number_or("courant", 0.1, Range{0.0, 1.0, true, false});
-  physics.artificial_viscosity = sph.boolean_or("artificial_viscosity", true);
-  physics.viscosity_alpha = sph.number_or("alpha", 0.1, Range::non_negative());
-  physics.viscosity_beta = sph.number_or("beta", 0.1, Range::non_negative());
-  physics.artificial_stress = sph.boolean_or("artificial_stress", false);
-  physics.artificial_stress_factor =
-      sph.number_or("artificial_stress_factor", 0.3, Range::non_negative());
-  physics.artificial_stress_exponent =
-      sph.number_or("artificial_stress_exponent", 2.55, Range::positive());
-  physics.damping = sph.boolean_or("damping", false);
-  physics.damping_coefficient = sph.number_or("damping_coefficient", 0.1, Range::non_negative());
-  physics.kernel_correction = sph.boolean_or("kernel_correction", true);
-  const std::string momentum =
-      sph.choice_or("momentum_correction", "conservative", {"particle", "conservative", "none"});
-  physics.momentum_correction = momentum == "particle"       ? MomentumCorrection::particle
-                                : momentum == "conservative" ? MomentumCorrection::conservative
-                                                             : MomentumCorrection::none;
-  const bool gravity = sph.boolean_or("gravity", false);
-  const double gravity_acceleration =
-      sph.number_or("gravity_acceleration", 9.81, Range::non_negative());
-  physics.gravity = gravity ? gravity_acceleration : 0.0;
-  physics.integrator = sph.choice_or("integrator", "leap-frog", {"leap-frog", "rk4"}) == "rk4"
-                           ? Integrator::rk4
-                           : Integrator::leap_frog;
-  physics.beta_max = sph.number_or("beta_max", 1.5, Range::closed(1.0, 2.0));
-  physics.surface_detector = sph.boolean_or("surface_detector", false);
-  physics.surface_threshold =
-      sph.number_or("surface_threshold", spec.dimension == 2 ? 0.55 : 0.70, Range::open(0.0, 1.0));
-  physics.magnitude_correction = sph.boolean_or("magnitude_correction", true);
+  const double density = material.number("density", Range::positive());
+  physics = read_sph_physics(sph, density, spec.dimension);
 
   ConfigSection geometry = config.section("geometry");
   const double support = 2.0 * physics.smoothing_ratio * physics.spacing;

@@ -16,6 +16,11 @@ namespace shearband::sph {
 
 template <int D>
 class Engine;
+struct PhysicsSettings;
+
+// The [sph] keys every scene shares (spacing, kernel, smoothing ratio, Courant number and one key
+// per optional term), with their ranges; `density` is [material] density.
+PhysicsSettings read_sph_physics(ConfigSection& sph, double density, int dimension);
 
 struct RunOptions {
   std::string directory = "sph-output";

@@ -66,11 +66,15 @@ ShearSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   spec.free_size = geometry.number("free_size", Range::positive());
   require_kernel_room(geometry, "free_size", spec.free_size, spec.physics);
   const double support = 2.0 * spec.physics.smoothing_ratio * spec.physics.spacing;
-  if (spec.size < spec.free_size + 2.0 * support) {
+  // Two supports of boundary area on each side: with the momentum-conserving corrected gradient
+  // a free particle feels its neighbours' own correction matrices, and those of boundary
+  // particles near the specimen's outer edge are truncated (with one support the 10 x 10 test
+  // specimen was 4 % off the closed form).
+  if (spec.size < spec.free_size + 4.0 * support) {
     std::ostringstream message;
-    message << "expected the specimen to exceed the free area by a kernel support on each side "
-               "(the boundary area drives it), i.e. at least "
-            << spec.free_size + 2.0 * support << " m, found " << spec.size;
+    message << "expected the specimen to exceed the free area by two kernel supports on each "
+               "side (the boundary area drives it), i.e. at least "
+            << spec.free_size + 4.0 * support << " m, found " << spec.size;
     geometry.fail("size", message.str());
   }
 

@@ -78,7 +78,7 @@ density = 2100.0
 spacing = 0.01
 courant = 0.2
 [geometry]
-size = 0.1
+size = 0.15
 free_size = 0.05
 [loading]
 normal_stresses = [50.0e3, 100.0e3]
@@ -303,7 +303,7 @@ TEST_CASE("an interrupted element scene resumes bit for bit") {
   // A checkpoint of another scene is refused.
   sph::RunOptions other;
   other.resume = folder("resume_split");
-  CHECK_THROWS_AS(run(with(text, "size = 0.1", "size = 0.12"), "resume_other", other), InputError);
+  CHECK_THROWS_AS(run(with(text, "size = 0.15", "size = 0.17"), "resume_other", other), InputError);
   other.resume = folder("no_such_folder");
   CHECK_THROWS_AS(run(text, "resume_missing", other), InputError);
 }
@@ -316,7 +316,7 @@ TEST_CASE("bad element scene files are input errors") {
       InputError);
   CHECK_THROWS_AS(run(with(shear, "free_size = 0.05", "free_size = 0.02"), "small_free"),
                   InputError);
-  CHECK_THROWS_AS(run(with(shear, "size = 0.1", "size = 0.06"), "thin_boundary"), InputError);
+  CHECK_THROWS_AS(run(with(shear, "size = 0.15", "size = 0.12"), "thin_boundary"), InputError);
   CHECK_THROWS_AS(run(with(shear, "[material]", "[soil]"), "no_material"), InputError);
   CHECK_THROWS_AS(run(with(shear, "normal_stresses = [50.0e3, 100.0e3]", "normal_stresses = []"),
                       "no_stresses"),
