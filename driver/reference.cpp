@@ -18,7 +18,6 @@ namespace shearband {
 namespace {
 
 constexpr int kMaxSurfaces = 8;
-constexpr unsigned kCachedSets = 16;
 using BlockMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
@@ -35,9 +34,6 @@ struct Problem {
   unsigned active = 0;
   long evaluations = 0;
   std::string model_failure;  // what a model threw inside a CVODE callback
-  // Last stress-controlled strain rates per active set (warm starts of solve_rates).
-  std::array<Vector6, kCachedSets> cache;
-  std::array<bool, kCachedSets> cache_valid{};
 };
 
 void unpack(const Problem& problem, const double* y, MaterialState& state, Vector6& strain) {
@@ -70,8 +66,11 @@ bool rates_in_basis(Problem& problem, const MaterialState& state, unsigned activ
 // Strain rate meeting the segment's control with `active` surfaces, and the resulting rates.
 // The rate form is positively homogeneous in the strain rate, linear only without softening
 // (with softening eps_p_eq rate is a norm of the plastic strain rate), so the stress-controlled
-// strain rates come from Newton with a forward-difference Jacobian about the current iterate,
-// started from the previous solution for this active set (or the elastic one).
+// strain rates come from Newton with a forward-difference Jacobian about the current iterate.
+// Newton always starts from the elastic solution and runs to round-off: the right-hand side must
+// be a deterministic, smooth function of the state, or CVODE's corrector and its
+// difference-quotient Jacobian see noise at the level of the solve's tolerance (a warm start from
+// the previous call made the result depend on the call history).
 bool solve_rates(Problem& problem, const MaterialState& state, unsigned active,
                  Vector6& strain_rate, Vector6& stress_rate, double* internal_rate) {
   int stress_index[6], count = 0;
@@ -79,10 +78,7 @@ bool solve_rates(Problem& problem, const MaterialState& state, unsigned active,
     if (problem.control[i] == Control::stress) stress_index[count++] = i;
   }
   Vector6 unknown = Vector6::Zero();
-  const bool cached = active < kCachedSets && problem.cache_valid[active];
-  if (cached) {
-    unknown = problem.cache[active];
-  } else if (count > 0) {
+  if (count > 0) {
     // Elastic guess: (T D T^T)_SS x = s_S - (T D T^T)_SE e_E.
     const Matrix6 elastic =
         problem.basis * elastic_stiffness(problem.model->elastic()) * problem.basis.transpose();
@@ -114,12 +110,10 @@ bool solve_rates(Problem& problem, const MaterialState& state, unsigned active,
     }
     return norm;
   };
+  const double scale = problem.rate.cwiseAbs().maxCoeff() * problem.model->elastic().young() +
+                       problem.rate.cwiseAbs().maxCoeff() + 1e-300;
   double norm = residual_of(stress_rate, residual);
-  for (int iteration = 0; iteration < 12; ++iteration) {
-    const double scale = stress_rate.norm() +
-                         problem.rate.cwiseAbs().maxCoeff() * problem.model->elastic().young() +
-                         1e-300;
-    if (norm <= 1e-14 * scale) break;
+  for (int iteration = 0; iteration < 20 && norm > 1e-15 * scale; ++iteration) {
     const double h = 1e-7 * std::max(strain_rate.norm(), 1e-300);
     Vector6 probe_strain, probe_stress;
     for (int b = 0; b < count; ++b) {
@@ -136,23 +130,25 @@ bool solve_rates(Problem& problem, const MaterialState& state, unsigned active,
     decomposition.setThreshold(1e-10);  // minimum norm at a perfectly plastic edge
     const BlockVector correction = decomposition.solve(residual);
     if (!correction.allFinite()) return false;
-    for (int a = 0; a < count; ++a) unknown(stress_index[a]) -= correction(a);
-    if (!rates_in_basis(problem, state, active, unknown, strain_rate, stress_rate, internal_rate)) {
+    Vector6 next_unknown = unknown;
+    for (int a = 0; a < count; ++a) next_unknown(stress_index[a]) -= correction(a);
+    Vector6 next_strain, next_stress;
+    double next_internal[kMaxInternal] = {0, 0, 0, 0};
+    if (!rates_in_basis(problem, state, active, next_unknown, next_strain, next_stress,
+                        next_internal)) {
       return false;
     }
-    const double next = residual_of(stress_rate, residual);
-    if (next >= norm && next <= 1e-10 * scale) break;  // round-off floor
+    BlockVector next_residual(count);
+    const double next = residual_of(next_stress, next_residual);
+    if (!(next < norm)) break;  // round-off floor: keep the best iterate
+    unknown = next_unknown;
+    strain_rate = next_strain;
+    stress_rate = next_stress;
+    for (int i = 0; i < kMaxInternal; ++i) internal_rate[i] = next_internal[i];
+    residual = next_residual;
     norm = next;
   }
-  const double scale = stress_rate.norm() +
-                       problem.rate.cwiseAbs().maxCoeff() * problem.model->elastic().young() +
-                       1e-300;
-  if (!(residual.cwiseAbs().maxCoeff() <= 1e-9 * scale)) return false;
-  if (active < kCachedSets) {
-    problem.cache[active] = unknown;
-    problem.cache_valid[active] = true;
-  }
-  return true;
+  return norm <= 1e-9 * scale;
 }
 
 int right_hand_side_unguarded(N_Vector y, N_Vector ydot, Problem& problem) {
@@ -190,15 +186,31 @@ double multiplier_indicator(Problem& problem, const MaterialState& state, int in
   return (moved[index] - base[index]) / (h * speed);
 }
 
+// Root functions: inactive surfaces by their value (onset), active ones by the model's Koiter
+// margins at the set's own strain rate (unloading, leaving an edge or the apex), or by the
+// finite-difference indicator when the model gives no margins.
 int root_functions_unguarded(N_Vector y, realtype* g, Problem& problem) {
   MaterialState state;
   Vector6 strain;
   unpack(problem, N_VGetArrayPointer(y), state, strain);
   double values[kMaxSurfaces];
   problem.model->surface_values(state, StepContext{}, values);
+  double margins[kMaxSurfaces];
+  bool have_margins = false;
+  if (problem.active != 0) {
+    Vector6 strain_rate, stress_rate;
+    double internal_rate[kMaxInternal] = {0, 0, 0, 0};
+    if (solve_rates(problem, state, problem.active, strain_rate, stress_rate, internal_rate)) {
+      have_margins = problem.model->loading_margins(state, strain_rate, problem.active,
+                                                    StepContext{}, margins);
+    }
+  }
   for (int i = 0; i < problem.surfaces; ++i) {
-    g[i] = (problem.active & (1u << i)) ? multiplier_indicator(problem, state, i)
-                                        : values[i] / problem.stress_scale;
+    if (!(problem.active & (1u << i))) {
+      g[i] = values[i] / problem.stress_scale;
+    } else {
+      g[i] = have_margins ? margins[i] : multiplier_indicator(problem, state, i);
+    }
   }
   return 0;
 }
@@ -308,10 +320,17 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
   cvode.tolerances = N_VNew_Serial(size, cvode.context);
   double* y = N_VGetArrayPointer(cvode.y);
   double* atol = N_VGetArrayPointer(cvode.tolerances);
-  // Absolute tolerances: rtol of the stress scale for stresses, of the elastic strain of that
-  // stress for strains and internal variables.
+  // CVODE's local tolerances are a tenth of rtol: on the active surfaces the rate form keeps
+  // F_i' = 0 but nothing pulls a drifted state back, and BDF's global error there (the drift)
+  // runs 10-100 times its local tolerance; with the factor the reference's error stays near rtol
+  // (self-errors measured in tests/driver/test_reference_matrix.cpp). Absolute tolerances: that
+  // fraction of the stress scale for stresses, of the elastic strain of that stress for strains
+  // and internal variables.
+  const double local_rtol = 0.1 * rtol;
   const double strain_scale = program.stress_scale / model.elastic().young();
-  for (int i = 0; i < size; ++i) atol[i] = rtol * (i < 6 ? program.stress_scale : strain_scale);
+  for (int i = 0; i < size; ++i) {
+    atol[i] = local_rtol * (i < 6 ? program.stress_scale : strain_scale);
+  }
   MaterialState state = initial;
   Vector6 strain = Vector6::Zero();
   for (int i = 0; i < 6; ++i) y[i] = state.stress(i);
@@ -320,7 +339,7 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
 
   cvode.memory = CVodeCreate(CV_BDF, cvode.context);
   CVodeInit(cvode.memory, right_hand_side, 0.0, cvode.y);
-  CVodeSVtolerances(cvode.memory, rtol, cvode.tolerances);
+  CVodeSVtolerances(cvode.memory, local_rtol, cvode.tolerances);
   cvode.matrix = SUNDenseMatrix(size, size, cvode.context);
   cvode.solver = SUNLinSol_Dense(cvode.y, cvode.matrix, cvode.context);
   CVodeSetLinearSolver(cvode.memory, cvode.solver, cvode.matrix);
@@ -355,7 +374,6 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
     problem.control = segment.control;
     problem.duration = segment.duration;
     problem.rate = (segment.end - segment.start) / segment.duration;
-    problem.cache_valid.fill(false);
     problem.active = choose_active_set(problem, state);
     const double segment_end = segment_start + segment.duration;
     CVodeReInit(cvode.memory, segment_start, cvode.y);

@@ -244,4 +244,16 @@ void DruckerPrager::rates(const MaterialState& state, const Vector6& strain_rate
   internal_rate[0] = multiplier_rate;
 }
 
+// The multiplier rate of the cone (or of the vertex branch) per unit strain rate.
+bool DruckerPrager::loading_margins(const MaterialState& state, const Vector6& strain_rate,
+                                    unsigned active, const StepContext&, double* margins) const {
+  margins[0] = 1.0;
+  if (!(active & 1u)) return true;
+  double multiplier_rate = 0.0;
+  Vector6 stress_rate;
+  if (!plastic_rate(state, strain_rate, multiplier_rate, stress_rate)) return false;
+  margins[0] = multiplier_rate / (strain_rate.norm() + 1e-300);
+  return true;
+}
+
 }  // namespace shearband

@@ -74,6 +74,8 @@ class DruckerPrager final : public ModelBase<DruckerPrager> {
   void rates(const MaterialState& state, const Vector6& strain_rate, unsigned active,
              const StepContext& context, Vector6& stress_rate,
              double* internal_rate) const override;
+  bool loading_margins(const MaterialState& state, const Vector6& strain_rate, unsigned active,
+                       const StepContext& context, double* margins) const override;
 
   // k0 + h gamma_p.
   double strength_at(double plastic_strain) const {

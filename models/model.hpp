@@ -87,6 +87,17 @@ class Model {
   virtual void rates(const MaterialState& state, const Vector6& strain_rate, unsigned active,
                      const StepContext& context, Vector6& stress_rate,
                      double* internal_rate) const = 0;
+  // Added beside the rate form above. Koiter margins of an active set at a strain rate, for the
+  // reference's root functions: margins[i] for every active surface i, positive while the set
+  // keeps loading and crossing zero where surface i should leave it (its plastic multiplier,
+  // scaled to be dimensionless; at a vertex whose multipliers are not unique, a margin of the
+  // vertex's loading condition). Continuous along a path with a fixed set. Returns false when
+  // the model gives none; the reference then uses a finite-difference indicator.
+  virtual bool loading_margins(const MaterialState& state, const Vector6& strain_rate,
+                               unsigned active, const StepContext& context, double* margins) const {
+    (void)state, (void)strain_rate, (void)active, (void)context, (void)margins;
+    return false;
+  }
 };
 
 // Implements update_many with statically bound calls to Derived::update.

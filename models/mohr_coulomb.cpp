@@ -129,4 +129,10 @@ void MohrCoulomb::rates(const MaterialState& state, const Vector6& strain_rate, 
                      internal_rate);
 }
 
+bool MohrCoulomb::loading_margins(const MaterialState& state, const Vector6& strain_rate,
+                                  unsigned active, const StepContext& context,
+                                  double* margins) const {
+  return mohr_coulomb_loading_margins(parameters_at(context), state, strain_rate, active, margins);
+}
+
 }  // namespace shearband

@@ -54,6 +54,8 @@ class MohrCoulomb final : public ModelBase<MohrCoulomb> {
   void rates(const MaterialState& state, const Vector6& strain_rate, unsigned active,
              const StepContext& context, Vector6& stress_rate,
              double* internal_rate) const override;
+  bool loading_margins(const MaterialState& state, const Vector6& strain_rate, unsigned active,
+                       const StepContext& context, double* margins) const override;
 
   const MohrCoulombParameters& parameters() const { return parameters_; }
   MohrCoulombScheme scheme() const { return scheme_; }

@@ -100,7 +100,7 @@ struct Local {
 // by descending eigenvalue of the projected rate.
 void align_block(Matrix3& vectors, int first, int count, const Matrix3& rate) {
   if (count == 3) {
-    const Spectral aligned = spectral_decomposition(mandel_from_tensor(rate));
+    const Spectral aligned = spectral_decomposition_accurate(mandel_from_tensor(rate));
     vectors = aligned.vectors;
     return;
   }
@@ -116,15 +116,20 @@ void align_block(Matrix3& vectors, int first, int count, const Matrix3& rate) {
 // surface_tolerance > 0: the state is taken to be on the main plane whatever its drift
 // (substepping), and a side plane counts as reached when it is within that relative tolerance of
 // the main plane.
+// `active`: the surfaces of an active set, whose blocks are degenerate whatever the drift of the
+// state has made of the gap between their principal stresses (an edge set keeps sigma_1 = sigma_2
+// or sigma_2 = sigma_3 only up to the integrator's tolerance; aligning by the tolerance alone
+// would rotate a block with a gap of round-off size by its tiny off-diagonal rates).
 Local local_state(const MohrCoulombParameters& parameters, const MaterialState& state,
-                  const Vector6& elastic_rate, bool align, double surface_tolerance = 0.0) {
+                  const Vector6& elastic_rate, bool align, double surface_tolerance = 0.0,
+                  unsigned active = 0) {
   Local local;
   local.strength = strength_at(parameters, state.internal[0]);
   const MohrCoulombStrength& s = local.strength;
   local.sin_friction = std::sin(s.friction);
   local.cos_friction = std::cos(s.friction);
   local.sin_dilation = std::sin(s.dilation);
-  const Spectral spectral = spectral_decomposition(state.stress);
+  const Spectral spectral = spectral_decomposition_accurate(state.stress);
   local.values = spectral.values;
   local.vectors = spectral.vectors;
   local.scale = local.values.cwiseAbs().maxCoeff() + s.cohesion * local.cos_friction + 1e-300;
@@ -144,7 +149,8 @@ Local local_state(const MohrCoulombParameters& parameters, const MaterialState& 
   // sigma_2)).
   if (align && elastic_rate.squaredNorm() > 0.0) {
     const Matrix3 rate = tensor_from_mandel(elastic_rate);
-    const bool upper = near_main & 0b100u, lower = near_main & 0b010u;
+    const unsigned degenerate = near_main | active;
+    const bool upper = degenerate & 0b100u, lower = degenerate & 0b010u;
     if (upper && lower) {
       align_block(local.vectors, 0, 3, rate);
     } else if (upper) {
@@ -239,7 +245,7 @@ ApexSolution solve_apex(const MohrCoulombParameters& parameters, const Local& lo
 }
 
 bool apex_flow_admissible(const Local& local, const Vector6& plastic_rate) {
-  const Vector3 e = spectral_decomposition(plastic_rate).values;
+  const Vector3 e = spectral_decomposition_accurate(plastic_rate).values;
   const double slack = kRateTolerance * e.cwiseAbs().maxCoeff();
   const double s = local.sin_dilation;
   return (1.0 - s) * (e(0) + e(1)) + (1.0 + s) * e(2) >= -slack &&
@@ -284,7 +290,7 @@ Matrix6 plane_tangent(const Local& local, const Matrix6& stiffness, const Soluti
 void mohr_coulomb_surface_values(const MohrCoulombParameters& parameters,
                                  const MaterialState& state, double* values) {
   const MohrCoulombStrength strength = strength_at(parameters, state.internal[0]);
-  const Vector3 principal = spectral_decomposition(state.stress).values;
+  const Vector3 principal = spectral_decomposition_accurate(state.stress).values;
   const double sin_friction = std::sin(strength.friction);
   const double cohesion_cos = strength.cohesion * std::cos(strength.friction);
   for (int i = 0; i < kMohrCoulombSurfaces; ++i) {
@@ -361,7 +367,7 @@ void mohr_coulomb_rates(const MohrCoulombParameters& parameters, const MaterialS
     internal_rate[0] = 0.0;
     return;
   }
-  const Local local = local_state(parameters, state, elastic_rate, true);
+  const Local local = local_state(parameters, state, elastic_rate, true, 0.0, active);
   if (active == kApex) {
     const ApexSolution apex = solve_apex(parameters, local, strain_rate);
     stress_rate = apex.pressure_rate * identity6();
@@ -381,7 +387,7 @@ Matrix6 mohr_coulomb_rate_tangent(const MohrCoulombParameters& parameters,
   const Matrix6 stiffness = elastic_stiffness(parameters.elastic);
   if (active == 0) return stiffness;
   const Vector6 elastic_rate = elastic_rate_of(parameters, strain_rate);
-  const Local local = local_state(parameters, state, elastic_rate, true);
+  const Local local = local_state(parameters, state, elastic_rate, true, 0.0, active);
   if (active == kApex) {
     const ApexSolution apex = solve_apex(parameters, local, strain_rate);
     if (!(apex.equivalent_rate > 0.0)) return Matrix6::Zero();
@@ -478,11 +484,56 @@ bool mohr_coulomb_correct_drift(const MohrCoulombParameters& parameters, Materia
   }
   double values[kMohrCoulombSurfaces];
   mohr_coulomb_surface_values(parameters, state, values);
-  const Vector3 principal = spectral_decomposition(state.stress).values;
+  const Vector3 principal = spectral_decomposition_accurate(state.stress).values;
   const MohrCoulombStrength strength = strength_at(parameters, state.internal[0]);
   const double scale =
       principal.cwiseAbs().maxCoeff() + strength.cohesion * std::cos(strength.friction) + 1e-300;
   return std::abs(values[0]) <= tolerance * scale;
+}
+
+}  // namespace shearband
+
+namespace shearband {
+
+namespace {
+// The apex's cone of flows in principal values of the plastic strain rate (see the header
+// comment): both margins are >= 0 inside it.
+void apex_cone_margins(const Local& local, const Vector6& plastic_rate, double* margins) {
+  const Vector3 e = spectral_decomposition_accurate(plastic_rate).values;
+  const double size = e.cwiseAbs().maxCoeff() + 1e-300;
+  const double s = local.sin_dilation;
+  margins[0] = ((1.0 - s) * (e(0) + e(1)) + (1.0 + s) * e(2)) / size;
+  margins[1] = ((1.0 - s) * e(0) + (1.0 + s) * (e(1) + e(2))) / size;
+  margins[2] = 1.0;
+}
+}  // namespace
+
+bool mohr_coulomb_loading_margins(const MohrCoulombParameters& parameters,
+                                  const MaterialState& state, const Vector6& strain_rate,
+                                  unsigned active, double* margins) {
+  for (int i = 0; i < kMohrCoulombSurfaces; ++i) margins[i] = 1.0;
+  if (active == 0) return true;
+  const Vector6 elastic_rate = elastic_rate_of(parameters, strain_rate);
+  const Local local = local_state(parameters, state, elastic_rate, true, 0.0, active);
+  if (active == kApex) {
+    const ApexSolution apex = solve_apex(parameters, local, strain_rate);
+    apex_cone_margins(local, apex.plastic_rate, margins);
+    return true;
+  }
+  const Matrix6 stiffness = elastic_stiffness(parameters.elastic);
+  const Solution solution = solve_set(local, stiffness, elastic_rate, active);
+  if (!solution.solvable) return false;
+  const double size = strain_rate.norm() + 1e-300;
+  for (int r = 0; r < solution.count; ++r) {
+    margins[solution.index[r]] = solution.multiplier(r) / size;
+  }
+  return true;
+}
+
+Vector6 mohr_coulomb_apex_stress(const MohrCoulombParameters& parameters,
+                                 const MaterialState& state) {
+  const MohrCoulombStrength strength = strength_at(parameters, state.internal[0]);
+  return strength.cohesion / std::tan(strength.friction) * identity6();
 }
 
 }  // namespace shearband

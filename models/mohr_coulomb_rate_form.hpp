@@ -51,3 +51,16 @@ Matrix6 mohr_coulomb_rate_tangent(const MohrCoulombParameters& parameters,
                                   unsigned active);
 
 }  // namespace shearband
+
+namespace shearband {
+// The Koiter margins of an active set (Model::loading_margins): on a plane or an edge the plastic
+// multipliers divided by |strain rate|; at the apex (0b111) the two inequalities of the apex's
+// cone of flows on the plastic strain rate, divided by its largest principal value, in entries 0
+// and 1, and 1 in entry 2. False when the set has no multipliers there.
+bool mohr_coulomb_loading_margins(const MohrCoulombParameters& parameters,
+                                  const MaterialState& state, const Vector6& strain_rate,
+                                  unsigned active, double* margins);
+// The apex stress of the current strength, c cot(phi) I (Mandel, tension positive).
+Vector6 mohr_coulomb_apex_stress(const MohrCoulombParameters& parameters,
+                                 const MaterialState& state);
+}  // namespace shearband

@@ -124,6 +124,17 @@ Spectral spectral_decomposition(const Vector6& mandel) {
   return result;
 }
 
+Spectral spectral_decomposition_accurate(const Vector6& mandel) {
+  Eigen::SelfAdjointEigenSolver<Matrix3> solver(tensor_from_mandel(mandel));
+  Spectral result;
+  for (int i = 0; i < 3; ++i) {
+    result.values(i) = solver.eigenvalues()(2 - i);
+    result.vectors.col(i) = solver.eigenvectors().col(2 - i);
+  }
+  if (result.vectors.determinant() < 0.0) result.vectors.col(2) *= -1.0;
+  return result;
+}
+
 Vector6 reconstruct(const Vector3& values, const Matrix3& vectors) {
   return mandel_from_tensor(vectors * values.asDiagonal() * vectors.transpose());
 }

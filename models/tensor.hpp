@@ -62,6 +62,12 @@ struct Spectral {
   Matrix3 vectors;
 };
 Spectral spectral_decomposition(const Vector6& mandel);
+// Added beside it: the same result from Eigen's iterative (QL) solver, whose eigenvalues are
+// accurate to round-off of |sigma| also at (near) repeated eigenvalues, where the closed form
+// above loses up to half the digits (errors of order sqrt(eps) |sigma|). For the rate form that
+// the reference integrates: its edge and apex surfaces are differences of nearly equal
+// eigenvalues.
+Spectral spectral_decomposition_accurate(const Vector6& mandel);
 Vector6 reconstruct(const Vector3& values, const Matrix3& vectors);
 
 // Rotation of a Mandel vector by a 3x3 rotation R: sigma' = R sigma R^T.

@@ -201,4 +201,17 @@ void VonMisesPerzyna::rates(const MaterialState& state, const Vector6& strain_ra
   internal_rate[0] = rate;
 }
 
+// Rate-independent limit: the multiplier rate sqrt2 G n.eps_dot / (G + H) per unit strain rate.
+bool VonMisesPerzyna::loading_margins(const MaterialState& state, const Vector6& strain_rate,
+                                      unsigned active, const StepContext&, double* margins) const {
+  margins[0] = 1.0;
+  if (!rate_independent() || !(active & 1u)) return true;
+  const Vector6 s = deviator(state.stress);
+  const double norm = s.norm();
+  if (!(norm > 0.0)) return false;
+  margins[0] = kSqrt2 * parameters_.elastic.shear * (s / norm).dot(strain_rate) /
+               plastic_denominator_ / (strain_rate.norm() + 1e-300);
+  return true;
+}
+
 }  // namespace shearband

@@ -75,6 +75,8 @@ class VonMisesPerzyna final : public ModelBase<VonMisesPerzyna> {
   void rates(const MaterialState& state, const Vector6& strain_rate, unsigned active,
              const StepContext& context, Vector6& stress_rate,
              double* internal_rate) const override;
+  bool loading_margins(const MaterialState& state, const Vector6& strain_rate, unsigned active,
+                       const StepContext& context, double* margins) const override;
 
   // sigma_0/sqrt3 + H eps_vp.
   double strength_at(double viscoplastic_strain) const;

@@ -46,3 +46,48 @@ TEST_CASE("Perzyna triaxial: backward Euler converges to the reference at first 
   CHECK(order > 0.85);
   CHECK(order < 1.15);
 }
+
+TEST_CASE("Perzyna triaxial: backward Euler is pre-asymptotic while dt >> tau, first order below",
+          "[driver][perzyna][convergence]") {
+  // The parameters and path of the work-precision study (1 s to 5 % axial strain). The relaxation
+  // time of the overstress (test_perzyna_closed_form.cpp) is tau = sigma_0 eta / (E/3 + H)
+  // = 7.7e-4 s. For dt >> tau backward Euler reaches the quasi-static overstress a tau in one
+  // step, but the step after the yield onset undershoots it by about a tau (tau / dt), so the
+  // error grows as dt falls (order about -1) until dt ~ tau; below that the order is 1. The
+  // study's step counts (10-200, dt = 0.1-0.005 s) sit in the first regime; the driver and the
+  // reference use the same time (StepContext.time_increment = duration / steps).
+  const auto error_for = [](int steps, int reference_steps) {
+    const auto text = [](int n) {
+      return "[material]\nmodel = \"von-mises-perzyna\"\nE = 20.0e6\nnu = 0.3\nyield_stress = "
+             "100.0e3\nhardening_modulus = -200.0e3\nviscosity = 0.05\nexponent = 1.0\n"
+             "[test]\ntype = \"triaxial-compression\"\nconfining_stress = 100.0e3\naxial_strain "
+             "= 0.05\nsteps = " +
+             std::to_string(n) + "\n";
+    };
+    Config config = Config::from_string(text(steps), "perzyna.toml");
+    ConfigSection material = config.section("material");
+    ConfigSection integration = config.section_or_empty("integration");
+    const auto model = make_model(material, integration);
+    const TestProgram program = read_test_program(config);
+    Config fine_config = Config::from_string(text(reference_steps), "perzyna.toml");
+    const TestProgram fine = read_test_program(fine_config);
+    const DriveRun run = run_scheme(*model, program);
+    REQUIRE_FALSE(run.failed);
+    const ReferenceRun reference = run_reference(*model, fine, initial_state(*model, fine), 1e-10);
+    REQUIRE(reference.ok);
+    const int stride = reference_steps / steps;
+    double worst = 0.0;
+    for (std::size_t r = 0; r < run.rows.size(); ++r) {
+      worst = std::max(worst, relative_stress_error(run.rows[r].state.stress,
+                                                    reference.states[r * stride].stress, 100.0e3));
+    }
+    return worst;
+  };
+  const double coarse_order = std::log(error_for(10, 200) / error_for(200, 200)) / std::log(20.0);
+  const double fine_order =
+      std::log(error_for(10000, 40000) / error_for(40000, 40000)) / std::log(4.0);
+  INFO("order 10 -> 200 steps " << coarse_order << ", 10000 -> 40000 steps " << fine_order);
+  CHECK(coarse_order < -0.7);
+  CHECK(fine_order > 0.85);
+  CHECK(fine_order < 1.15);
+}
