@@ -34,6 +34,7 @@ struct Problem {
   unsigned active = 0;
   long evaluations = 0;
   std::string model_failure;  // what a model threw inside a CVODE callback
+  bool unresolved = false;    // choose_active_set found no loading set with rates
 };
 
 void unpack(const Problem& problem, const double* y, MaterialState& state, Vector6& strain) {
@@ -252,10 +253,13 @@ unsigned choose_active_set(Problem& problem, const MaterialState& state) {
   }
   const unsigned allowed = reached ? ~0u : 0u;
   unsigned active = problem.active & allowed;
+  problem.unresolved = false;
+  bool failed = false;
   for (int attempt = 0; attempt < 8; ++attempt) {
     Vector6 strain_rate, stress_rate;
     double internal_rate[kMaxInternal] = {0, 0, 0, 0};
     if (!solve_rates(problem, state, active, strain_rate, stress_rate, internal_rate)) {
+      failed = failed || active != 0;
       active = 0;
       continue;
     }
@@ -263,6 +267,9 @@ unsigned choose_active_set(Problem& problem, const MaterialState& state) {
     if (next == active) return active;
     active = next;
   }
+  // Koiter's rule asks for a set whose rates do not exist (or do not meet the control): going on
+  // elastically would leave the surface, so the run stops here with a message instead.
+  problem.unresolved = failed;
   return active;
 }
 
@@ -298,6 +305,19 @@ std::string describe(const MaterialState& state, double time) {
   for (int i = 0; i < 6; ++i) out << (i ? ", " : "") << stress(i);
   out << "] Pa, eps_p_eq = " << state.internal[0];
   return out.str();
+}
+
+ReferenceRun& fail_unresolved(ReferenceRun& run, const Problem& problem, const Stage& stage,
+                              const MaterialState& state, double time,
+                              std::chrono::steady_clock::time_point start) {
+  run.ok = false;
+  run.failure = "no active set with a rate solution in " + stage.origin + " " +
+                describe(state, time) +
+                " (Koiter's rule loads a set whose plastic multipliers do not exist or do not meet "
+                "the control; softening faster than the elastic stiffness allows, a snap-back)";
+  if (!problem.model_failure.empty()) run.failure += ": " + problem.model_failure;
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
 }
 
 }  // namespace
@@ -375,6 +395,9 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
     problem.duration = segment.duration;
     problem.rate = (segment.end - segment.start) / segment.duration;
     problem.active = choose_active_set(problem, state);
+    if (problem.unresolved) {
+      return fail_unresolved(run, problem, stage, state, segment_start, start);
+    }
     const double segment_end = segment_start + segment.duration;
     CVodeReInit(cvode.memory, segment_start, cvode.y);
     CVodeSetStopTime(cvode.memory, segment_end);
@@ -400,6 +423,9 @@ ReferenceRun integrate(const Model& model, const TestProgram& program, const Mat
           }
           unpack(problem, y, state, strain);
           const unsigned next = choose_active_set(problem, state);
+          if (problem.unresolved) {
+            return fail_unresolved(run, problem, stage, state, reached, start);
+          }
           if (next != problem.active) {
             problem.active = next;
             CVodeReInit(cvode.memory, reached, cvode.y);

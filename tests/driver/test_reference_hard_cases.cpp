@@ -247,3 +247,30 @@ TEST_CASE("reference hard cases: softening load-unload-reload triaxial path",
   const Checked checked = check_reference(*model, program, initial_state(*model, program));
   CHECK(checked.self_error < 1e-8);
 }
+
+TEST_CASE(
+    "reference hard cases: brittle softening snaps back under drained control and runs "
+    "undrained",
+    "[driver][reference][softening]") {
+  // eta = 60, phi 30 -> 3 deg, c 10 kPa -> 0: at the peak of drained triaxial compression the
+  // strength falls by dF/d eps_p_eq = (sigma_1 + sigma_3) cos(phi) phi' - 2 cos(phi) c' of about
+  // 1.2e7 Pa (principal-plane units), so dq/d eps_p is about -2e7 Pa, beyond -E = -2e7 Pa: the
+  // axial stress would have to drop faster than elastic unloading allows (a snap-back), and no
+  // rates meet the control. Undrained (all strains prescribed) has rates: the constant volume
+  // stiffens the response.
+  const std::string brittle =
+      "friction_angle_residual = 3.0\ncohesion_residual = 0.0\nsoftening_rate = 60.0\n"
+      "dilation_angle_residual = 0.0\n";
+  const auto model = mohr_coulomb(true, brittle);
+  const auto program_of = [](const std::string& type) {
+    return program_from("[test]\ntype = \"" + type +
+                        "\"\nconfining_stress = 100.0e3\naxial_strain = 0.02\nsteps = 100\n");
+  };
+  const TestProgram drained = program_of("triaxial-compression");
+  const ReferenceRun failed = run_reference(*model, drained, initial_state(*model, drained), 1e-10);
+  CHECK_FALSE(failed.ok);
+  CHECK(failed.failure.find("no active set with a rate solution") != std::string::npos);
+  const TestProgram undrained = program_of("undrained-triaxial");
+  const Checked checked = check_reference(*model, undrained, initial_state(*model, undrained));
+  CHECK(checked.self_error < 1e-8);
+}

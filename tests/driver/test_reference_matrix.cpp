@@ -107,7 +107,8 @@ double worst_error(const std::vector<MaterialState>& a, const std::vector<Materi
 // Largest deviation of the stress-controlled components (in the control basis) from their
 // prescribed values, relative to max(|prescribed|, stress scale), over the states of a
 // single-stage standard test. The prescribed values ramp linearly over the steps.
-double prescribed_stress_error(const TestProgram& program, const std::vector<MaterialState>& states) {
+double prescribed_stress_error(const TestProgram& program,
+                               const std::vector<MaterialState>& states) {
   const Stage& stage = program.stages.front();
   const Segment segment = begin_segment(stage, Vector6::Zero(), program.initial_stress);
   double worst = 0.0;
@@ -117,8 +118,8 @@ double prescribed_stress_error(const TestProgram& program, const std::vector<Mat
     for (int i = 0; i < 6; ++i) {
       if (segment.control[i] != Control::stress) continue;
       const double target = segment.start(i) + (segment.end(i) - segment.start(i)) * position;
-      worst = std::max(worst, std::abs(in_basis(i) - target) /
-                                  std::max(std::abs(target), program.stress_scale));
+      worst = std::max(
+          worst, std::abs(in_basis(i) - target) / std::max(std::abs(target), program.stress_scale));
     }
   }
   return worst;
