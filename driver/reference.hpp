@@ -5,15 +5,21 @@
 // State y = stress (6, Mandel) + internal variables + the six strains. Within a segment the
 // strain-controlled components of the control basis have constant rates and the
 // stress-controlled components constant prescribed stress rates; the strain rate is solved from
-// the model's rate form, which is linear in the strain rate for a fixed active set:
-// (T D_A T^T)_SS x_S = s_S - (T D_A T^T)_SE e_E, with D_A assembled from rates() at unit strain
-// rates. The active set is held fixed between events:
+// the model's rate form by Newton on the stress-controlled block (the rate form is positively
+// homogeneous in the strain rate, linear without softening). The right-hand side is a
+// deterministic function of the state (Newton from the elastic solution on every call, no warm
+// starts), or CVODE's corrector sees noise. The active set is held fixed between events, found
+// by CVODE's root-finding:
 //  * an inactive surface reaching zero (onset),
-//  * an active surface's multiplier crossing zero (unloading). The multiplier is not part of the
-//    interface; its sign is that of the rate of surface i when i alone is dropped from the set
-//    (for a P-matrix of the multi-surface system the Schur complement is positive), which is
-//    continuous in the state and is evaluated with a one-sided difference of surface_values.
-// At each root the active set is re-chosen with loading_set() and CVODE is re-initialised.
+//  * an active surface's Koiter margin crossing zero (Model::loading_margins: its plastic
+//    multiplier; at the Mohr-Coulomb apex the two inequalities of the apex's cone of flows), so
+//    that unloading, leaving an edge and leaving the apex are roots. Models without margins fall
+//    back to the sign of the rate of surface i when i alone is dropped from the set, by a
+//    one-sided difference of surface_values.
+// At each root the active set is re-chosen with loading_set() and CVODE is re-initialised. When
+// Koiter's rule loads a set whose rates do not exist (a snap-back: softening faster than the
+// elastic stiffness allows under that control) the run stops with that message instead of going
+// on elastically outside the surface. CVODE's local tolerances are rtol/10 (see reference.cpp).
 #pragma once
 
 #include <string>

@@ -150,12 +150,16 @@ double DruckerPrager::surface_tolerance(const MaterialState& state) const {
          1e-15 * parameters_.elastic.shear;
 }
 
+// The rate form's cone branch drives sqrt(J2) to zero in finite time and its direction s/|s|
+// flips when an integrator steps across s = 0, so the vertex branch (which keeps s fixed) must
+// take over before the deviator reaches the integrator's error level: 1e-8 of the scale is above
+// the reference's tolerances (rtol 1e-10 of the stress scale) and below its accuracy target.
 bool DruckerPrager::at_vertex(const MaterialState& state) const {
   const Split current = split(state.stress);
   const double scale = std::abs(strength_at(state.internal[0])) +
                        parameters_.friction * std::abs(current.mean) +
                        1e-12 * parameters_.elastic.shear;
-  return current.root_j2 <= 1e-10 * scale;
+  return current.root_j2 <= 1e-8 * scale;
 }
 
 Matrix6 DruckerPrager::continuum_tangent(const MaterialState& state,

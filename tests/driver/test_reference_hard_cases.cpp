@@ -274,3 +274,41 @@ TEST_CASE(
   const Checked checked = check_reference(*model, undrained, initial_state(*model, undrained));
   CHECK(checked.self_error < 1e-8);
 }
+
+TEST_CASE("reference hard cases: Drucker-Prager from the cone through its vertex in tension",
+          "[driver][reference][apex]") {
+  // f = sqrt(J2) + mu I1/3 - (k0 + h g), flow n/sqrt2 + beta I/3 (models/drucker_prager.hpp).
+  // From sqrt(J2_0) on the cone at p = 0 a hydrostatic tension eps_v first slides down the cone
+  // (the deviator is relaxed by plastic deviatoric strain, g = sqrt(J2_0)/G), then holds the
+  // vertex I1/3 = k(g)/mu. With no deviatoric strain the end state is path-independent:
+  //   eps_v = (k(g)/mu - sigma_m0)/K + beta g   =>   g = (eps_v - k0/(mu K)) / (beta + h/(mu K)),
+  //   sigma = k(g)/mu I   (sigma_m0 = 0), valid when g >= sqrt(J2_0)/G.
+  Config config = Config::from_string(
+      "[material]\nmodel = \"drucker-prager\"\nE = 20.0e6\nnu = 0.3\nfriction_coefficient = "
+      "0.6\ndilatancy_coefficient = 0.2\nstrength = 20.0e3\nhardening_modulus = -2.0e5\n",
+      "dp.toml");
+  ConfigSection material = config.section("material");
+  ConfigSection integration = config.section_or_empty("integration");
+  const auto model = make_model(material, integration);
+  const double mu = 0.6, beta = 0.2, k0 = 20.0e3, h = -2.0e5;
+  const double K = model->elastic().bulk, G = model->elastic().shear;
+  for (const double volumetric : {0.01732, 0.0087}) {
+    MaterialState start;
+    const double root_j2 = 0.999999 * k0;
+    start.stress = std::sqrt(2.0) * root_j2 * compression();
+    const Vector6 increment = volumetric / 3.0 * identity6();
+    const Checked checked =
+        check_reference(*model, one_increment(start.stress, increment, 4), start);
+    // Known limitation, measured 1e-8 and 9e-8: the switch from the cone to the vertex is inside
+    // the model's one active set, so no root stops CVODE there and it steps across the kink
+    // (before the vertex branch took over at sqrt(J2) <= 1e-8 of the scale, the run failed).
+    CHECK(checked.self_error < 1e-6);
+    const double g = (volumetric - k0 / (mu * K)) / (beta + h / (mu * K));
+    REQUIRE(g >= root_j2 / G);
+    const Vector6 expected = (k0 + h * g) / mu * identity6();
+    INFO("eps_v " << volumetric << " reference "
+                  << components_from_mandel(checked.run.states.back().stress).transpose());
+    CHECK(relative_stress_error(checked.run.states.back().stress, expected, kScale) < 1e-6);
+    CHECK(checked.run.states.back().internal[0] == Approx(g).epsilon(1e-6));
+  }
+}
