@@ -149,7 +149,14 @@ bool solve_rates(Problem& problem, const MaterialState& state, unsigned active,
     residual = next_residual;
     norm = next;
   }
-  return norm <= 1e-9 * scale;
+  if (!(norm <= 1e-9 * scale)) return false;
+  // The prescribed stress rates exactly, not to the solve's residual: otherwise CVODE's
+  // difference-quotient Jacobian sees that residual's dependence on the state, and its corrector
+  // spreads the other components' errors into the prescribed stresses.
+  Vector6 in_basis = problem.basis * stress_rate;
+  for (int a = 0; a < count; ++a) in_basis(stress_index[a]) = problem.rate(stress_index[a]);
+  stress_rate = problem.basis.transpose() * in_basis;
+  return true;
 }
 
 int right_hand_side_unguarded(N_Vector y, N_Vector ydot, Problem& problem) {

@@ -186,3 +186,53 @@ TEST_CASE(
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::cout << "matrix wall time " << seconds << " s\n";
 }
+
+TEST_CASE(
+    "reference matrix: a table with ramping stresses holds them at every step while "
+    "softening",
+    "[driver][reference][matrix][mixed]") {
+  // sig_xx and sig_zz ramp (different rates) while eps_yy drives the softening Mohr-Coulomb
+  // model through its peak; the lateral stresses interpolate linearly between rows.
+  const std::string table =
+      write_temporary("ramping-stress-table.csv",
+                      "time,sig_xx,eps_yy,sig_zz,eps_yz,eps_xz,eps_xy\n0,-100e3,0,-100e3,0,0,0\n"
+                      "0.5,-120e3,-0.015,-110e3,0,0,0\n1.0,-130e3,-0.03,-105e3,0,0,0\n");
+  const double times[] = {0.0, 0.5, 1.0};
+  const double xx[] = {-100e3, -120e3, -130e3}, zz[] = {-100e3, -110e3, -105e3};
+  const auto prescribed = [&](double time, const double* values) {
+    const int row = time <= 0.5 ? 0 : 1;
+    const double fraction = (time - times[row]) / (times[row + 1] - times[row]);
+    return values[row] + (values[row + 1] - values[row]) * fraction;
+  };
+  Config config = Config::from_string(material_text("mohr-coulomb-softening") +
+                                          "[test]\ntype = \"table\"\nfile = \"" + table +
+                                          "\"\nsteps_per_row = 50\nconfining_stress = 100e3\n",
+                                      "table.toml");
+  ConfigSection material = config.section("material");
+  ConfigSection integration = config.section_or_empty("integration");
+  const auto model = make_model(material, integration);
+  const TestProgram program = read_test_program(config);
+  config.reject_unknown();
+  const DriveRun run = run_scheme(*model, program);
+  REQUIRE_FALSE(run.failed);
+  const ReferenceRun reference =
+      run_reference(*model, program, initial_state(*model, program), 1e-10);
+  INFO(reference.failure);
+  REQUIRE(reference.ok);
+  REQUIRE(reference.states.size() == run.rows.size());
+  CHECK(run.rows.back().state.internal[0] > 0.0);  // the path is plastic
+  double worst_driver = 0.0, worst_reference = 0.0;
+  for (std::size_t r = 0; r < run.rows.size(); ++r) {
+    const double time = run.rows[r].time;
+    const double target_xx = prescribed(time, xx), target_zz = prescribed(time, zz);
+    const Vector6 driver = components_from_mandel(run.rows[r].state.stress);
+    const Vector6 ref = components_from_mandel(reference.states[r].stress);
+    worst_driver = std::max({worst_driver, std::abs(driver(0) - target_xx) / -target_xx,
+                             std::abs(driver(2) - target_zz) / -target_zz});
+    worst_reference = std::max({worst_reference, std::abs(ref(0) - target_xx) / -target_xx,
+                                std::abs(ref(2) - target_zz) / -target_zz});
+  }
+  INFO("driver " << worst_driver << " reference " << worst_reference);
+  CHECK(worst_driver < 1e-10);
+  CHECK(worst_reference < 1e-10);
+}
