@@ -244,12 +244,21 @@ ApexSolution solve_apex(const MohrCoulombParameters& parameters, const Local& lo
   return apex;
 }
 
-bool apex_flow_admissible(const Local& local, const Vector6& plastic_rate) {
+// The apex's cone of flows in principal values of the plastic strain rate (see the header
+// comment): both margins are >= 0 inside it.
+void apex_cone_margins(const Local& local, const Vector6& plastic_rate, double* margins) {
   const Vector3 e = spectral_decomposition_accurate(plastic_rate).values;
-  const double slack = kRateTolerance * e.cwiseAbs().maxCoeff();
+  const double size = e.cwiseAbs().maxCoeff() + 1e-300;
   const double s = local.sin_dilation;
-  return (1.0 - s) * (e(0) + e(1)) + (1.0 + s) * e(2) >= -slack &&
-         (1.0 - s) * e(0) + (1.0 + s) * (e(1) + e(2)) >= -slack;
+  margins[0] = ((1.0 - s) * (e(0) + e(1)) + (1.0 + s) * e(2)) / size;
+  margins[1] = ((1.0 - s) * e(0) + (1.0 + s) * (e(1) + e(2))) / size;
+  margins[2] = 1.0;
+}
+
+bool apex_flow_admissible(const Local& local, const Vector6& plastic_rate) {
+  double margins[kMohrCoulombSurfaces];
+  apex_cone_margins(local, plastic_rate, margins);
+  return margins[0] >= -kRateTolerance && margins[1] >= -kRateTolerance;
 }
 
 Vector6 elastic_rate_of(const MohrCoulombParameters& parameters, const Vector6& strain_rate) {
@@ -495,19 +504,6 @@ bool mohr_coulomb_correct_drift(const MohrCoulombParameters& parameters, Materia
 
 namespace shearband {
 
-namespace {
-// The apex's cone of flows in principal values of the plastic strain rate (see the header
-// comment): both margins are >= 0 inside it.
-void apex_cone_margins(const Local& local, const Vector6& plastic_rate, double* margins) {
-  const Vector3 e = spectral_decomposition_accurate(plastic_rate).values;
-  const double size = e.cwiseAbs().maxCoeff() + 1e-300;
-  const double s = local.sin_dilation;
-  margins[0] = ((1.0 - s) * (e(0) + e(1)) + (1.0 + s) * e(2)) / size;
-  margins[1] = ((1.0 - s) * e(0) + (1.0 + s) * (e(1) + e(2))) / size;
-  margins[2] = 1.0;
-}
-}  // namespace
-
 bool mohr_coulomb_loading_margins(const MohrCoulombParameters& parameters,
                                   const MaterialState& state, const Vector6& strain_rate,
                                   unsigned active, double* margins) {
@@ -528,12 +524,6 @@ bool mohr_coulomb_loading_margins(const MohrCoulombParameters& parameters,
     margins[solution.index[r]] = solution.multiplier(r) / size;
   }
   return true;
-}
-
-Vector6 mohr_coulomb_apex_stress(const MohrCoulombParameters& parameters,
-                                 const MaterialState& state) {
-  const MohrCoulombStrength strength = strength_at(parameters, state.internal[0]);
-  return strength.cohesion / std::tan(strength.friction) * identity6();
 }
 
 }  // namespace shearband

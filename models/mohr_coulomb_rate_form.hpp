@@ -60,7 +60,4 @@ namespace shearband {
 bool mohr_coulomb_loading_margins(const MohrCoulombParameters& parameters,
                                   const MaterialState& state, const Vector6& strain_rate,
                                   unsigned active, double* margins);
-// The apex stress of the current strength, c cot(phi) I (Mandel, tension positive).
-Vector6 mohr_coulomb_apex_stress(const MohrCoulombParameters& parameters,
-                                 const MaterialState& state);
 }  // namespace shearband
