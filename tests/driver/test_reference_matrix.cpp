@@ -110,7 +110,8 @@ double worst_error(const std::vector<MaterialState>& a, const std::vector<Materi
 double prescribed_stress_error(const TestProgram& program,
                                const std::vector<MaterialState>& states) {
   const Stage& stage = program.stages.front();
-  const Segment segment = begin_segment(stage, Vector6::Zero(), program.initial_stress);
+  const Segment segment =
+      begin_segment(stage, Vector6::Zero(), program.initial_stress, program.initial_suction);
   double worst = 0.0;
   for (std::size_t r = 0; r < states.size(); ++r) {
     const Vector6 in_basis = segment.basis * states[r].stress;
