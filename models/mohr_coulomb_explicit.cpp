@@ -59,6 +59,11 @@
 //     [0.1, 2] (not above 1 right after a rejection), dT >= 1e-12 of the increment (a substep
 //     straddling an edge has an error of order dT whatever its position, so tight tolerances need
 //     tiny substeps there);
+//   * a substep whose two evaluations see different loading sets (an edge reached or left
+//     inside it) is halved until the edge is within the surface tolerance of its start: accepted
+//     straddling substeps make the state chatter across the edge with a biased error per
+//     crossing (measured: errors flat at 3e-3 for tolerances 1e-3 to 1e-6 on a softening path
+//     along the compression meridian, now about 0.6 x tolerance);
 //   * after every accepted substep the drift is removed (mohr_coulomb_correct_drift).
 //   * at most kMaximumSubsteps substeps (accepted or rejected): then converged = false and the
 //     state reached so far is returned (finite, never NaN).
@@ -89,7 +94,7 @@ double pegasus(const MohrCoulombStrength& strength, const Vector6& stress,
   for (int iteration = 0; iteration < 100; ++iteration) {
     a = high - f_high * (high - low) / (f_high - f_low);
     const double f = mohr_coulomb_yield(stress + a * elastic_increment, strength);
-    if (std::abs(f) <= tolerance || high - low <= 1e-15) break;
+    if (std::abs(f) <= tolerance || std::abs(high - low) <= 1e-15) break;
     if (f * f_high < 0.0) {
       low = high;
       f_low = f_high;
@@ -287,6 +292,16 @@ UpdateReport substepping_update(const MohrCoulombParameters& parameters,
     if (!std::isfinite(error)) {
       report.converged = false;
       break;
+    }
+    // An active-set change inside the substep (an edge reached or left): the two evaluations
+    // belong to different branches, modified Euler is then only as accurate as its estimate
+    // (not an order better) and accepting such substeps lets the state chatter across the edge,
+    // each crossing adding a biased error of the tolerance. Halve until the start lies within
+    // the surface tolerance of the edge, where the edge set is taken from the start.
+    if (first_set != second_set && step > kMinimumSubstep) {
+      step = std::max(0.5 * step, kMinimumSubstep);
+      rejected_last = true;
+      continue;
     }
     if (error > tolerance && step > kMinimumSubstep) {
       step = std::max(std::max(0.9 * std::sqrt(tolerance / error), 0.1) * step, kMinimumSubstep);

@@ -233,7 +233,8 @@ TEST_CASE("substepping: a path from the plane onto the compression edge",
   CHECK(report.region == Region::edge);
   const Vector3 principal = spectral_decomposition(after.stress).values;
   CHECK(principal(0) - principal(1) <= 1e-6 * after.stress.norm());
-  options.tolerance = 1e-10;
+  // 1e-9: at 1e-10 locating the edge inside the substep budget is not guaranteed.
+  options.tolerance = 1e-9;
   MaterialState reference;
   REQUIRE(substepping_update(p, options, state, increment, reference).converged);
   CHECK((after.stress - reference.stress).norm() <= 1e-4 * reference.stress.norm());
