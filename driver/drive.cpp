@@ -131,6 +131,7 @@ DriveRun run_scheme(const Model& model, const TestProgram& program, const DriveS
                 << " halvings of the step; last good state: "
                 << format_state(before.material, before.strain);
         run.failed = true;
+        run.no_rate_solution = outcome.no_rate_solution;
         run.failure = message.str();
         run.seconds = seconds_since(start);
         return run;

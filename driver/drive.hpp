@@ -37,7 +37,8 @@ struct DriveSettings {
 struct DriveRun {
   std::vector<DriveRow> rows;
   bool failed = false;
-  std::string failure;  // where and why, with the state, when failed
+  std::string failure;            // where and why, with the state, when failed
+  bool no_rate_solution = false;  // failed because the control has no solution (StepOutcome)
   double seconds = 0.0;
   double worst_residual = 0.0;  // largest relative stress-control residual accepted
 };

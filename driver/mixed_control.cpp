@@ -108,6 +108,113 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
   return true;
 }
 
+bool MixedControlStepper::rate_solution_exists(const Segment& segment,
+                                               const PointState& point) const {
+  int stress_index[6], count = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (segment.control[i] == Control::stress) stress_index[count++] = i;
+  }
+  const int surfaces = model_.surface_count();
+  if (count == 0 || surfaces <= 0 || surfaces > 8) return true;  // strain control: always
+  const Matrix6& basis = segment.basis;
+  // Prescribed rates per unit step: the strain-controlled values of the segment's direction and
+  // the stress rates of the stress-controlled ones.
+  const Vector6 rate = (segment.end - segment.start) / segment.steps;
+  StepContext context;
+  context.time_increment = segment.duration / segment.steps;
+  auto solve = [&](const Matrix6& stiffness, Vector6& strain_rate) {
+    const Matrix6 rotated = basis * stiffness * basis.transpose();
+    BlockMatrix block(count, count);
+    BlockVector right(count);
+    Vector6 x = rate;
+    for (int a = 0; a < count; ++a) x(stress_index[a]) = 0.0;
+    const Vector6 known = rotated * x;
+    for (int a = 0; a < count; ++a) {
+      right(a) = rate(stress_index[a]) - known(stress_index[a]);
+      for (int b = 0; b < count; ++b) block(a, b) = rotated(stress_index[a], stress_index[b]);
+    }
+    Eigen::CompleteOrthogonalDecomposition<BlockMatrix> decomposition(block);
+    decomposition.setThreshold(1e-12);
+    const BlockVector solution = decomposition.solve(right);
+    if (!solution.allFinite()) return false;
+    for (int a = 0; a < count; ++a) x(stress_index[a]) = solution(a);
+    strain_rate = basis.transpose() * x;
+    return true;
+  };
+  // A state a cut-back left just inside the surface: move it along the elastic rate onto it.
+  MaterialState state = point.material;
+  const Matrix6 elastic = elastic_stiffness(model_.elastic());
+  Vector6 elastic_rate;
+  if (!solve(elastic, elastic_rate)) return true;
+  const Vector6 elastic_stress_rate = elastic * elastic_rate;
+  if (model_.yield_value(state, context) < 0.0) {
+    double inside = 0.0, outside = 1e-3;
+    MaterialState probe = state;
+    auto f = [&](double s) {
+      probe.stress = state.stress + s * elastic_stress_rate;
+      return model_.yield_value(probe, context);
+    };
+    while (f(outside) < 0.0 && outside < 1.0) outside *= 2.0;
+    if (f(outside) < 0.0) return true;  // not at the surface: not a loading problem
+    for (int i = 0; i < 100; ++i) {
+      const double middle = 0.5 * (inside + outside);
+      (f(middle) < 0.0 ? inside : outside) = middle;
+    }
+    state.stress += outside * elastic_stress_rate;
+  }
+  // Each set's rates are positively homogeneous in the strain rate but, with softening at an
+  // edge, not linear: Newton on the stress-controlled strain rates with a central-difference
+  // Jacobian, from the elastic solution.
+  double internal[kMaxInternal];
+  auto stress_rate_in_basis = [&](const Vector6& strain_rate, unsigned active) {
+    Vector6 stress_rate;
+    model_.rates(state, strain_rate, active, context, stress_rate, internal);
+    return Vector6(basis * stress_rate);
+  };
+  const double scale = std::max(rate.cwiseAbs().maxCoeff(), 1e-300);
+  for (unsigned active = 0; active < (1u << surfaces); ++active) {
+    try {
+      Vector6 x = basis * elastic_rate;
+      bool solved = false;
+      for (int iteration = 0; iteration < 20 && !solved; ++iteration) {
+        const Vector6 stress_rate = stress_rate_in_basis(basis.transpose() * x, active);
+        BlockVector residual(count);
+        double largest = 0.0;
+        for (int a = 0; a < count; ++a) {
+          residual(a) = stress_rate(stress_index[a]) - rate(stress_index[a]);
+          largest = std::max(largest, std::abs(residual(a)));
+        }
+        // Relative to the stress rates the strain-controlled components produce.
+        if (largest <= 1e-9 * std::max(stress_rate.cwiseAbs().maxCoeff(), scale)) {
+          solved = true;
+          break;
+        }
+        BlockMatrix jacobian(count, count);
+        const double h = 1e-6 * std::max(x.norm(), 1e-300);
+        for (int b = 0; b < count; ++b) {
+          Vector6 plus = x, minus = x;
+          plus(stress_index[b]) += h;
+          minus(stress_index[b]) -= h;
+          const Vector6 difference = stress_rate_in_basis(basis.transpose() * plus, active) -
+                                     stress_rate_in_basis(basis.transpose() * minus, active);
+          for (int a = 0; a < count; ++a) jacobian(a, b) = difference(stress_index[a]) / (2.0 * h);
+        }
+        Eigen::CompleteOrthogonalDecomposition<BlockMatrix> decomposition(jacobian);
+        decomposition.setThreshold(1e-12);
+        const BlockVector correction = decomposition.solve(residual);
+        if (!correction.allFinite()) break;
+        for (int a = 0; a < count; ++a) x(stress_index[a]) -= correction(a);
+      }
+      if (solved && model_.loading_set(state, basis.transpose() * x, context) == active) {
+        return true;
+      }
+    } catch (const std::exception&) {
+      // No multipliers on this set (softening faster than the stiffness): not a branch.
+    }
+  }
+  return false;
+}
+
 StepOutcome MixedControlStepper::advance(const Segment& segment, int step, PointState& point) {
   StepOutcome outcome;
   const double steps = segment.steps;
@@ -125,6 +232,14 @@ StepOutcome MixedControlStepper::advance(const Segment& segment, int step, Point
     point = saved;
     if (++outcome.cutbacks > settings_.max_cutbacks) {
       outcome.ok = false;
+      if (!rate_solution_exists(segment, point)) {
+        outcome.no_rate_solution = true;
+        outcome.failure =
+            "no solution under this mixed control: at the surface no loading branch of the "
+            "rate form meets the prescribed rates (snap-back: the softening is faster than the "
+            "stiffness the stress-controlled components leave; a material instability, not a "
+            "scheme failure)";
+      }
       return outcome;
     }
     size *= 0.5;

@@ -2,7 +2,10 @@
 // components of a segment's control basis and the values the stress-controlled ones must reach;
 // the unknown strains are found by Newton on the algorithmic tangent's stress-controlled block
 // (T D T^T)_SS. A step the update or the Newton iteration cannot finish is halved, up to
-// max_cutbacks times. Nothing here allocates.
+// max_cutbacks times. Nothing here allocates. When the halvings run out, the rate problem at
+// the state reached is examined: if no loading branch admits the prescribed rates (snap-back of
+// a softening material under the stress-controlled components, e.g. lateral stress held while
+// the softening modulus exceeds what the axial stiffness allows), the failure says so.
 #pragma once
 
 #include "driver/loading.hpp"
@@ -30,6 +33,10 @@ struct StepOutcome {
   double residual = 0.0;        // worst relative stress residual accepted
   double time_increment = 0.0;  // of the last substep (for end-of-step evaluations)
   const char* failure = "";     // why the last attempt failed (static text)
+  // Set when the cut-backs ran out and the rate problem at the state reached has no solution
+  // on any loading branch (snap-back under this control: a property of the material, not of
+  // the scheme); `failure` then says so.
+  bool no_rate_solution = false;
 };
 
 class MixedControlStepper {
@@ -47,6 +54,11 @@ class MixedControlStepper {
  private:
   bool substep(const Segment& segment, const Vector6& target, double time_increment,
                double fraction, PointState& point, StepOutcome& outcome);
+  // Whether some loading branch of the rate form (active set A, stress rate D_A eps') meets the
+  // prescribed rates of the segment at `point` (moved elastically onto the surface first when
+  // it lies just inside): the stress-controlled rates solved from D_A, the set then checked
+  // with loading_set (Koiter). Called only after the cut-backs ran out.
+  bool rate_solution_exists(const Segment& segment, const PointState& point) const;
 
   const Model& model_;
   StepperSettings settings_;

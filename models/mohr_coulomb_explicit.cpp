@@ -131,6 +131,20 @@ double elastic_fraction(const MohrCoulombStrength& strength, const Vector6& stre
   return pegasus(strength, stress, elastic_increment, low, 1.0, f_low, f_end, tolerance);
 }
 
+// The Lode angle of Eq 3.56 from the sorted principal stresses, theta = pi/6 + atan(mu / sqrt 3)
+// with Lode's parameter mu = (2 sigma_2 - sigma_1 - sigma_3) / (sigma_1 - sigma_3): the same angle
+// as the acos form but well conditioned at the meridians, where the acos turns a perturbation h of
+// the stress into sqrt(h) of the angle. The fit of the correction (Eqs 3.73-3.77) is then
+// Lipschitz in the stress at the compression corner, and so is the central-difference tangent the
+// mixed-control driver iterates with.
+double lode_from_principal(const Vector6& stress, double fallback) {
+  const Vector3 principal = spectral_decomposition(stress).values;
+  const double spread = principal(0) - principal(2);
+  if (!(spread > 0.0)) return fallback;
+  const double mu = (2.0 * principal(1) - principal(0) - principal(2)) / spread;
+  return M_PI / 6.0 + std::atan(std::clamp(mu, -1.0, 1.0) / std::sqrt(3.0));
+}
+
 Vector6 elastic_increment_of(const MohrCoulombParameters& parameters, const Vector6& strain) {
   return elastic_predictor(parameters.elastic, Vector6::Zero(), strain);
 }
@@ -218,12 +232,13 @@ UpdateReport thesis_explicit_update(const MohrCoulombParameters& parameters,
 
   const MohrCoulombStrength end = strength_at(parameters, plastic_strain);
   Invariants inv = invariants(stress);
-  DruckerPragerFit fit = drucker_prager_fit(end.friction, end.cohesion, inv.lode);
+  DruckerPragerFit fit =
+      drucker_prager_fit(end.friction, end.cohesion, lode_from_principal(stress, inv.lode));
   if (-fit.alpha * inv.I1 + fit.k < 0.0) {                       // Eq 3.73
     stress -= (inv.I1 - fit.k / fit.alpha) / 3.0 * identity6();  // Eq 3.74
     report.region = Region::apex;
     inv = invariants(stress);
-    fit = drucker_prager_fit(end.friction, end.cohesion, inv.lode);
+    fit = drucker_prager_fit(end.friction, end.cohesion, lode_from_principal(stress, inv.lode));
   }
   const double root = std::sqrt(inv.J2);
   if (-fit.alpha * inv.I1 + fit.k < root) {                              // Eq 3.75

@@ -136,10 +136,7 @@ TEST_CASE("studies: every hard case passes with return mapping; report numbers r
     INFO(h.name << ": error " << h.error << " violation " << h.violation << " " << h.note);
     // A case whose reference could not run is reported as such (a driver limitation, listed in
     // the report), not as a model failure; every other case must pass.
-    // Known model failures are listed in the report and in the handover with a reproduction.
-    const bool known = h.name == "brittle-softening";
-    if (known && !h.pass) WARN("known return-mapping failure: " << h.name << " " << h.note);
-    if (h.note != "reference failed" && !known) CHECK(h.pass);
+    if (h.note != "reference failed") CHECK(h.pass);
     CHECK(h.finite);
     CHECK(h.violation <= h.violation_bound);
   }

@@ -1,13 +1,16 @@
 // The hard-case suite of DESIGN.md §6 for the three Mohr-Coulomb schemes: exact corners, edge
 // crossings, tension beyond the apex, c = 0 from zero stress, phi -> 0 and phi = 50 degrees,
 // associated and zero dilation, increments 100x and 1000x the yield strain, very brittle
-// softening, nu = 0.499, load-unload-reload and random states. Each case states its bounds
+// softening (under full strain control, where the scheme must follow it, and under drained
+// triaxial control, where the material snaps back and the driver must say so), nu = 0.499,
+// load-unload-reload and random states. Each case states its bounds
 // before it runs; a case passes when the update is finite and converged, the reference ran, the
 // surface violation and the error are within the bounds.
 #include <cmath>
 #include <iostream>
 #include <random>
 
+#include "config/config.hpp"
 #include "driver/reference.hpp"
 #include "verification/studies/studies.hpp"
 
@@ -28,6 +31,10 @@ const std::string kBase =
     "E = 20.0e6\nnu = 0.3\ncohesion = 10.0e3\nfriction_angle = 30.0\ndilation_angle = 10.0\n";
 const std::string kSoftening =
     kBase + "friction_angle_residual = 20.0\ncohesion_residual = 2.0e3\nsoftening_rate = 50.0\n";
+const std::string kBrittle =
+    "friction_angle_residual = 3.0\ncohesion_residual = 0.0\nsoftening_rate = 60.0\n"
+    "dilation_angle_residual = 0.0\n";
+constexpr double kBrittleRate = 60.0;  // softening_rate of kBrittle
 
 struct IncrementCase {
   std::string name, description;
@@ -98,14 +105,30 @@ struct PathCase {
   std::string name, description, extra, test;
   bool softening = true;
   double bound = kPathBound;
+  // A fully strain-controlled path from the hydrostatic 100 kPa state, when not zero: `test`
+  // is then unused and the program is one table stage to this strain (Mandel) in `steps`.
+  Vector6 strain_end = Vector6::Zero();
+  int steps = 100;
 };
+
+TestProgram strain_path_program(const Vector6& strain_end, int steps) {
+  TestProgram program = one_step_program(-kScale * identity6(), strain_end, kScale);
+  program.stages.front().steps = steps;
+  program.stages.front().origin = "strain-controlled hard case";
+  return program;
+}
 
 HardCaseResult run_path_case(const PathCase& c, const char* scheme, double rtol) {
   const ModelCase which{c.name, c.softening ? "mohr-coulomb-softening" : "mohr-coulomb", scheme,
                         c.softening ? kSoftening : kBase};
   const std::unique_ptr<Model> model = build_model(which, c.extra);
-  Config config = Config::from_string(c.test, c.name + ".toml");
-  const TestProgram program = read_test_program(config);
+  TestProgram program;
+  if (c.strain_end.norm() > 0.0) {
+    program = strain_path_program(c.strain_end, c.steps);
+  } else {
+    Config config = Config::from_string(c.test, c.name + ".toml");
+    program = read_test_program(config);
+  }
   HardCaseResult result;
   result.name = c.name;
   result.scheme = scheme;
@@ -222,6 +245,78 @@ HardCaseResult run_random_case(const char* scheme, int count, int compared, doub
   return result;
 }
 
+// Drained triaxial compression of the brittle material. On the compression meridian both planes
+// F(sigma_1, sigma_3), F(sigma_2, sigma_3) are active with equal multipliers l; with the lateral
+// stresses held, consistency gives sigma_3' = 2 H (1 - sin psi / 3) l / (1 - sin phi) and the axial
+// strain rate eps_3' = l [2 H (1 - sin psi / 3) / ((1 - sin phi) E) - 2 (1 - sin psi)], H the
+// softening term of the planes (models/mohr_coulomb_rate_form.cpp). Loading (l > 0) under a
+// compressive eps_3' needs the bracket negative: the material snaps back at its peak when
+//   H (1 - sin psi / 3) > E (1 - sin phi)(1 - sin psi),
+// and then no state at the end of the step satisfies the control. The case passes when the
+// driver stops at that peak (q within one step's elastic increment of the closed-form peak) and
+// says that the control has no solution, and the closed form predicts the snap-back.
+HardCaseResult run_snap_back_case(const char* scheme) {
+  const ModelCase which{"brittle-snap-back", "mohr-coulomb-softening", scheme, kSoftening};
+  const std::unique_ptr<Model> model = build_model(which, kBrittle);
+  const std::string test =
+      "[test]\ntype = \"triaxial-compression\"\nconfining_stress = 100.0e3\naxial_strain = "
+      "0.02\nsteps = 100\n";
+  Config config = Config::from_string(test, "brittle-snap-back.toml");
+  const TestProgram program = read_test_program(config);
+  DriveSettings settings;
+  settings.localisation = false;
+  const DriveRun run = run_scheme(*model, program, settings);
+
+  // Closed form at the peak (tension positive, sigma_1 = sigma_2 = -100 kPa, eps_p_eq = 0).
+  const double phi = 30.0 * M_PI / 180.0, psi = 10.0 * M_PI / 180.0, c = 10.0e3, E = 20.0e6;
+  const double lateral = -kScale;
+  const double axial =
+      (lateral * (1.0 + std::sin(phi)) - 2.0 * c * std::cos(phi)) / (1.0 - std::sin(phi));
+  const double peak_q = lateral - axial;
+  const double friction_rate = -kBrittleRate * (30.0 - 3.0) * M_PI / 180.0;
+  const double cohesion_rate = -kBrittleRate * c;
+  const double H = ((lateral + axial) * std::cos(phi) + 2.0 * c * std::sin(phi)) * friction_rate -
+                   2.0 * std::cos(phi) * cohesion_rate;
+  const bool predicted =
+      H * (1.0 - std::sin(psi) / 3.0) > E * (1.0 - std::sin(phi)) * (1.0 - std::sin(psi));
+  const double critical_rate = kBrittleRate * E * (1.0 - std::sin(phi)) * (1.0 - std::sin(psi)) /
+                               (H * (1.0 - std::sin(psi) / 3.0));
+
+  HardCaseResult result;
+  result.name = "brittle-snap-back";
+  result.scheme = scheme;
+  result.description =
+      "the brittle material (eta = 60) in drained triaxial compression (lateral stress held): "
+      "the closed form predicts snap-back at the peak for eta > " +
+      std::to_string(critical_rate).substr(0, 5) +
+      "; expected outcome: the driver stops at the peak (q = " +
+      std::to_string(int(std::round(peak_q))) +
+      " Pa) reporting that the control has no solution. Error = |q_last - q_peak| / 100 kPa";
+  result.error_bound = 0.05;  // one step's elastic q increment is E * 2e-4 = 4 kPa
+  result.violation_bound = kViolationBound;
+  for (const DriveRow& row : run.rows) {
+    if (!row.state.stress.allFinite()) result.finite = false;
+    result.violation = std::max(result.violation, std::max(0.0, row.yield_f) / kScale);
+    result.iterations = std::max(result.iterations, row.iterations);
+  }
+  const double last_q = run.rows.empty() ? 0.0 : invariants(run.rows.back().state.stress).q;
+  result.error = std::abs(last_q - peak_q) / kScale;
+  if (!predicted)
+    result.note = "closed form predicts no snap-back";
+  else if (!run.failed)
+    result.note = "driver went past the snap-back";
+  else if (!run.no_rate_solution)
+    result.note = "driver failed without diagnosing the snap-back: " + run.failure.substr(0, 60);
+  else if (!result.finite)
+    result.note = "non-finite stress";
+  else if (result.violation > kViolationBound)
+    result.note = "outside the surface";
+  else if (!(result.error <= result.error_bound))
+    result.note = "stopped away from the peak";
+  result.pass = result.note.empty();
+  return result;
+}
+
 std::vector<IncrementCase> increment_cases() {
   const Vector6 c = compression_deviator(), e = extension_deviator(), m = midface_deviator();
   const Vector6 h = hydrostatic_unit();
@@ -271,11 +366,19 @@ std::vector<PathCase> path_cases() {
       "[test]\ntype = \"triaxial-compression\"\nconfining_stress = "
       "100.0e3\naxial_strain = 0.02\nsteps = 100\n";
   std::vector<PathCase> cases;
-  cases.push_back({"brittle-softening",
-                   "eta = 60, residual phi 3 deg, c_r = 0: drained triaxial to 2 % in 100 steps",
-                   "friction_angle_residual = 3.0\ncohesion_residual = 0.0\nsoftening_rate = "
-                   "60.0\ndilation_angle_residual = 0.0\n",
-                   triaxial, true, kPathBound});
+  // Very brittle softening under full strain control, where a material point always has a
+  // return-mapping solution while the softening is slower than the elastic stiffness (the rate
+  // form's 1 - 2/3 v^T M v > 0; eta = 60 here is well inside it). Under drained triaxial control
+  // the same material snaps back at its peak: that is the next case.
+  PathCase brittle{"brittle-softening",
+                   "eta = 60, residual phi 3 deg, c_r = 0, psi 10 -> 0: fully strain-controlled "
+                   "compression eps = (0.5, -2, 0.5) % from 100 kPa in 100 steps",
+                   kBrittle,
+                   "",
+                   true,
+                   kPathBound};
+  brittle.strain_end << 0.005, -0.02, 0.005, 0, 0, 0;
+  cases.push_back(brittle);
   cases.push_back({"load-unload-reload",
                    "drained triaxial 1 % - 0.5 % - 2 %, 100 steps per stage, softening", "",
                    "[test]\nconfining_stress = 100.0e3\n[[stage]]\ntype = "
@@ -322,6 +425,7 @@ std::vector<HardCaseResult> run_hard_cases(const StudyOptions& options) {
     for (const PathCase& c : path_cases()) {
       guarded(c.name, scheme, [&] { return run_path_case(c, scheme, options.reference_rtol); });
     }
+    guarded("brittle-snap-back", scheme, [&] { return run_snap_back_case(scheme); });
     guarded("random-states", scheme, [&] {
       return run_random_case(scheme, random_count, random_compared, yield_strain,
                              options.reference_rtol,
