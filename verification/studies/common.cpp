@@ -50,7 +50,9 @@ std::unique_ptr<Model> build_model(const ModelCase& which, const std::string& ex
     if (!replaced.count(key)) text += line + "\n";
   }
   for (const auto& [key, line] : keyed_lines(extra_material)) text += line + "\n";
-  if (!which.scheme.empty()) text += "[integration]\nscheme = \"" + which.scheme + "\"\n";
+  if (!which.scheme.empty() || !which.integration.empty()) text += "[integration]\n";
+  if (!which.scheme.empty()) text += "scheme = \"" + which.scheme + "\"\n";
+  text += which.integration;
   Config config = Config::from_string(text, which.label + ".toml");
   ConfigSection material = config.section("material");
   ConfigSection integration = config.section_or_empty("integration");

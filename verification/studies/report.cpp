@@ -121,30 +121,41 @@ std::string write_report(const StudyResults& results, const StudyOptions& option
   std::map<std::string, double> worst_work_error;
   {
     std::ostringstream orders;
-    orders << "path,label,order,fitted_points,floor,reference_self_error\n";
+    orders << "path,label,order,fitted_points,floor,reference_self_error,expected_order,"
+              "tolerance_bound,agrees,verdict\n";
     std::vector<std::string> paths;
     for (const WorkSeries& s : results.work) {
       if (std::find(paths.begin(), paths.end(), s.path) == paths.end()) paths.push_back(s.path);
       orders << s.path << "," << s.label << "," << exact(s.order) << "," << s.fitted_points << ","
-             << exact(s.floor) << "," << exact(s.reference_self_error) << "\n";
+             << exact(s.floor) << "," << exact(s.reference_self_error) << ","
+             << exact(s.expected_order) << "," << exact(s.tolerance_bound) << ","
+             << (s.agrees ? 1 : 0) << ",\"" << s.verdict << "\"\n";
     }
     write_file_atomically(directory + "/work_precision_orders.csv", orders.str());
     md << "## Work–precision\n\n";
     md << "Each model and scheme on each path for a sweep of step counts; CPU time is the median "
-          "of repeats of the whole driver run (CLOCK_PROCESS_CPUTIME_ID); the order is the "
+          "of repeats of the whole driver run (CLOCK_PROCESS_CPUTIME_ID; repeated up to the "
+          "mode's count or until 0.25 s of CPU); the order is the "
           "least-squares slope of log error against log step size over the (up to) four finest "
           "points above the floor (ten times the reference's self-error, rtol against rtol/100). "
-          "Orders: `work_precision_orders.csv`.\n\n";
+          "Beside it the order theory gives and whether the measurement agrees (within 0.3 of "
+          "it; for the error-controlled substepping, errors within 10 × its tolerance instead). "
+          "`strain-path` is fully strain-controlled (compression to ε = (0.4, −2, 0.4) %, then "
+          "shears ε_xy = 2 %, ε_yz = 1 % added, the step count per segment): only the scheme "
+          "errs there. The other paths are under mixed control, where the driver's linear "
+          "strain within a step is itself a second-order error against the reference's exact "
+          "stress-controlled path. Orders: `work_precision_orders.csv`.\n\n";
     for (const std::string& path : paths) {
       std::ostringstream csv, dat;
-      csv << "path,label,steps,error,cpu_seconds,failed\n";
+      csv << "path,label,steps,error,cpu_seconds,failed,skipped\n";
       std::string plots;
       int index = 0;
       for (const WorkSeries& s : results.work) {
         if (s.path != path) continue;
         for (const WorkPoint& p : s.points) {
           csv << path << "," << s.label << "," << p.steps << "," << exact(p.error) << ","
-              << exact(p.seconds) << "," << (p.failed ? 1 : 0) << "\n";
+              << exact(p.seconds) << "," << (p.failed ? 1 : 0) << "," << (p.skipped ? 1 : 0)
+              << "\n";
           if (!p.failed && p.error > 0.0 && std::isfinite(p.error)) {
             dat << p.seconds << " " << p.error << " " << p.steps << "\n";
           }
@@ -166,7 +177,7 @@ std::string write_report(const StudyResults& results, const StudyOptions& option
       const bool plotted = plot(directory, "work_precision_" + path + ".gp", script, png);
       md << "### " << path << "\n\n";
       if (plotted) md << "![work-precision " << path << "](" << png << ")\n\n";
-      md << "| model/scheme | order | fitted points |";
+      md << "| model/scheme | order | theory | agrees | fitted points |";
       std::vector<int> counts;
       for (const WorkSeries& s : results.work) {
         if (s.path != path) continue;
@@ -176,16 +187,21 @@ std::string write_report(const StudyResults& results, const StudyOptions& option
         }
       }
       for (int n : counts) md << " error at " << n << " |";
-      md << " CPU s at " << counts.back() << " |\n|---|---|---|";
+      md << " CPU s at " << counts.back() << " |\n|---|---|---|---|---|";
       for (std::size_t k = 0; k <= counts.size(); ++k) md << "---|";
       md << "\n";
       for (const WorkSeries& s : results.work) {
         if (s.path != path) continue;
         md << "| " << s.label << " | "
            << (s.fitted_points >= 2 ? number(s.order, 3) : std::string("n/a (round-off)")) << " | "
+           << s.theory << " | " << (s.agrees ? "yes" : "**NO**: " + s.verdict) << " | "
            << s.fitted_points << " |";
         for (const WorkPoint& p : s.points) {
-          md << " " << (p.failed ? std::string("failed") : number(p.error)) << " |";
+          md << " "
+             << (p.skipped  ? std::string("skipped (CPU)")
+                 : p.failed ? std::string("failed")
+                            : number(p.error))
+             << " |";
           if (!p.failed) worst_work_error[s.label] = std::max(worst_work_error[s.label], p.error);
         }
         md << " " << number(s.points.back().seconds) << " |\n";
@@ -293,7 +309,11 @@ std::string write_report(const StudyResults& results, const StudyOptions& option
     for (const WorkSeries& s : results.work) {
       if (s.label != label || s.points.empty()) continue;
       const WorkPoint& coarse = s.points.front();
-      const WorkPoint& fine = s.points.back();
+      const WorkPoint* last_run = &s.points.front();
+      for (const WorkPoint& p : s.points) {
+        if (!p.skipped) last_run = &p;
+      }
+      const WorkPoint& fine = *last_run;
       md << "- " << s.path << ": error " << number(coarse.error) << " at " << coarse.steps
          << " steps, " << number(fine.error) << " at " << fine.steps << " steps";
       if (s.fitted_points >= 2) {
@@ -305,6 +325,8 @@ std::string write_report(const StudyResults& results, const StudyOptions& option
       for (const WorkPoint& p : s.points) {
         if (!p.failed && p.error <= 1e-3) cheapest = std::min(cheapest, p.seconds);
       }
+      md << " (theory: " << s.theory << "; "
+         << (s.agrees ? "agrees" : "does NOT agree: " + s.verdict) << ")";
       md << "; " << number(1e6 * fine.seconds / fine.steps, 3) << " µs of CPU per step";
       if (std::isfinite(cheapest)) {
         md << ", error ≤ 1e-3 for " << number(1e3 * cheapest, 3) << " ms";

@@ -26,14 +26,18 @@ struct StudyOptions {
   // Work-precision restrictions (tests): step counts instead of the mode's, one path, one label.
   std::vector<int> step_counts;
   std::string only_path, only_label;
+  // Full mode: once one run of a series takes more than this much CPU, its larger step counts
+  // are skipped (reported as such).
+  double series_run_budget = 20.0;
 };
 
 // A model × scheme built from a [material] TOML body and a scheme name ("" = the model's only).
 struct ModelCase {
-  std::string label;     // "mohr-coulomb/return-mapping"
-  std::string model;     // [material] model
-  std::string scheme;    // [integration] scheme or ""
-  std::string material;  // the [material] keys other than model, as TOML lines
+  std::string label;             // "mohr-coulomb/return-mapping"
+  std::string model;             // [material] model
+  std::string scheme;            // [integration] scheme or ""
+  std::string material;          // the [material] keys other than model, as TOML lines
+  std::string integration = "";  // [integration] keys other than scheme, as TOML lines
 };
 std::unique_ptr<Model> build_model(const ModelCase& which, const std::string& extra_material = "");
 
@@ -86,6 +90,7 @@ struct WorkPoint {
   double error = 0.0;
   double seconds = 0.0;  // median CPU time of run_scheme
   bool failed = false;
+  bool skipped = false;  // not run: the previous step count already exceeded the CPU budget
 };
 struct WorkSeries {
   std::string path;   // "triaxial-softening", "simple-shear", "cyclic"
@@ -95,11 +100,22 @@ struct WorkSeries {
   int fitted_points = 0;
   double reference_self_error = 0.0;
   double floor = 0.0;  // the round-off floor below which points are not fitted
+  // What theory says and whether the measurement agrees (judge_order): `expected_order` is the
+  // order of the scheme on this path, or NAN for a tolerance-controlled scheme whose error should
+  // stay below `tolerance_bound` at every step count instead.
+  double expected_order = 0.0;
+  double tolerance_bound = 0.0;
+  std::string theory;
+  bool agrees = false;
+  std::string verdict;  // why not, when it does not
 };
 std::vector<WorkSeries> run_work_precision(const StudyOptions& options);
 // Least-squares slope of log(error) against log(1/steps) over the points above `floor`, from
 // the finest point upwards, at most `window` points; 0 fitted points when fewer than 2.
 void fit_order(WorkSeries& series, int window);
+// Sets expected_order / tolerance_bound / theory from the label and path, then agrees and
+// verdict from the fitted order (|order - expected| <= 0.3) or the errors (<= tolerance_bound).
+void judge_order(WorkSeries& series, double tolerance);
 
 // ---- 1. iso-error maps
 struct IsoErrorMap {

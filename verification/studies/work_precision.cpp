@@ -4,6 +4,7 @@
 // and the convergence order fitted as the slope of log error against log step size.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <numeric>
@@ -29,7 +30,13 @@ const std::string kPerzyna =
     "E = 20.0e6\nnu = 0.3\nyield_stress = 100.0e3\nhardening_modulus = -200.0e3\nviscosity = "
     "0.05\nexponent = 1.0\n";
 
-std::vector<ModelCase> work_cases() {
+std::string tolerance_text(double tolerance) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", tolerance);
+  return text;
+}
+
+std::vector<ModelCase> work_cases(const std::string& path, const StudyOptions& options) {
   std::vector<ModelCase> cases;
   cases.push_back({"drucker-prager/return-mapping", "drucker-prager", "", kDruckerPrager});
   cases.push_back({"von-mises-perzyna/return-mapping", "von-mises-perzyna", "", kPerzyna});
@@ -40,7 +47,56 @@ std::vector<ModelCase> work_cases() {
     cases.push_back({std::string("mohr-coulomb-softening/") + scheme, "mohr-coulomb-softening",
                      scheme, kMohrCoulombSoftening});
   }
+  // The substepping tolerance sweep, on the strain-controlled path where nothing but the scheme
+  // makes an error. With softening, tolerances 1e-6 and 1e-7 run into the substep limit at the
+  // compression edge (docs in the report), so that sweep stops at 1e-5 in the quick suite.
+  if (path == "strain-path") {
+    for (double tolerance : {1e-4, 1e-6}) {
+      cases.push_back({"mohr-coulomb/substepping tol " + tolerance_text(tolerance), "mohr-coulomb",
+                       "substepping", kMohrCoulomb,
+                       "tolerance = " + tolerance_text(tolerance) + "\n"});
+    }
+    std::vector<double> softening = {1e-3, 1e-4, 1e-5};
+    if (options.full) softening.push_back(1e-6);
+    for (double tolerance : softening) {
+      cases.push_back({"mohr-coulomb-softening/substepping tol " + tolerance_text(tolerance),
+                       "mohr-coulomb-softening", "substepping", kMohrCoulombSoftening,
+                       "tolerance = " + tolerance_text(tolerance) + "\n"});
+    }
+  }
   return cases;
+}
+
+// The [integration] tolerance of a case (the model's default 1e-8 when not set).
+double tolerance_of(const ModelCase& which) {
+  const std::size_t at = which.integration.find("tolerance = ");
+  return at == std::string::npos ? 1e-8 : std::stod(which.integration.substr(at + 12));
+}
+
+// A fully strain-controlled path from the hydrostatic 100 kPa state: compression to eps = (0.4,
+// -2, 0.4) %, then shear strains eps_xy = 2 %, eps_yz = 1 % added, `steps` per segment. The
+// scheme is then the only source of error (no mixed-control iteration, whose linear strain
+// within a step costs any exact integrator second order against the reference's true path).
+TestProgram strain_path_program(int steps) {
+  TestProgram program;
+  program.name = "table";
+  program.initial_stress = -kScale * identity6();
+  program.stress_scale = kScale;
+  Vector6 compression, sheared;
+  compression << 0.004, -0.02, 0.004, 0, 0, 0;
+  sheared = compression;
+  sheared(3) = std::sqrt(2.0) * 0.01;  // Mandel: sqrt 2 x the tensor component
+  sheared(5) = std::sqrt(2.0) * 0.02;
+  for (const Vector6& end : {compression, sheared}) {
+    Stage stage;
+    stage.type = TestType::table;
+    stage.steps = steps;
+    stage.table_control.fill(Control::strain);
+    stage.table_end = end;
+    stage.origin = "strain-path";
+    program.stages.push_back(stage);
+  }
+  return program;
 }
 
 // The path's program with `steps` per stage.
@@ -63,6 +119,7 @@ std::string path_text(const std::string& path, int steps) {
 }
 
 TestProgram program_for(const std::string& path, int steps) {
+  if (path == "strain-path") return strain_path_program(steps);
   Config config = Config::from_string(path_text(path, steps), path + ".toml");
   TestProgram program = read_test_program(config);
   return program;
@@ -101,16 +158,61 @@ void fit_order(WorkSeries& series, int window) {
   series.order = sxy / sxx;
 }
 
+void judge_order(WorkSeries& series, double tolerance) {
+  const std::size_t slash = series.label.find('/');
+  std::string scheme = slash == std::string::npos ? series.label : series.label.substr(slash + 1);
+  scheme = scheme.substr(0, scheme.find(' '));
+  bool any_failed = false;
+  double worst = 0.0;
+  for (const WorkPoint& point : series.points) {
+    any_failed = any_failed || (point.failed && !point.skipped);
+    if (!point.failed) worst = std::max(worst, point.error);
+  }
+  series.expected_order = 1.0;
+  series.tolerance_bound = 0.0;
+  if (scheme == "substepping") {
+    series.tolerance_bound = 10.0 * tolerance;
+    if (series.path == "strain-path") {
+      series.expected_order = NAN;
+      series.theory = "error-controlled: error <= 10 x tolerance (" + tolerance_text(tolerance) +
+                      ") at every step count, flat in the step count";
+    } else {
+      series.expected_order = 2.0;
+      series.theory =
+          "error-controlled, but under mixed control the driver's linear strain within a step "
+          "limits any exact integrator to order 2, down to 10 x tolerance";
+    }
+  } else if (scheme == "thesis-explicit") {
+    series.theory = "forward Euler: order 1";
+  } else {
+    series.theory = "backward Euler: order 1";
+  }
+  series.verdict.clear();
+  if (any_failed) {
+    series.verdict = "a run failed";
+  } else if (series.tolerance_bound > 0.0 && worst <= series.tolerance_bound) {
+    // At its tolerance everywhere: what an error-controlled scheme promises.
+  } else if (std::isnan(series.expected_order)) {
+    series.verdict = "error " + tolerance_text(worst) + " above 10 x tolerance";
+  } else if (series.fitted_points < 2) {
+    // At the reference's round-off at every step count: exact on this path.
+  } else if (!(std::abs(series.order - series.expected_order) <= 0.3)) {
+    series.verdict = "fitted order " + tolerance_text(series.order) + ", expected " +
+                     tolerance_text(series.expected_order);
+  }
+  series.agrees = series.verdict.empty();
+}
+
 std::vector<WorkSeries> run_work_precision(const StudyOptions& options) {
   const std::vector<int> counts = step_counts(options);
   int finest = 1;  // every count divides it
   for (int n : counts) finest = std::lcm(finest, n);
   std::vector<WorkSeries> all;
-  for (const char* path : {"triaxial-softening", "simple-shear", "cyclic"}) {
+  for (const char* path : {"strain-path", "triaxial-softening", "simple-shear", "cyclic"}) {
     if (!options.only_path.empty() && options.only_path != path) continue;
     // One reference per model (the rate form does not depend on the scheme).
     std::map<std::string, std::pair<ReferenceRun, double>> references;
-    for (const ModelCase& which : work_cases()) {
+    for (const ModelCase& which : work_cases(path, options)) {
       if (!options.only_label.empty() && options.only_label != which.label) continue;
       if (options.progress)
         std::cerr << "verify: work-precision, " << path << ", " << which.label << "\n";
@@ -141,14 +243,24 @@ std::vector<WorkSeries> run_work_precision(const StudyOptions& options) {
       series.reference_self_error = self;
       // Points within a decade of the reference's own error are round-off, not the scheme's.
       series.floor = std::max(10.0 * self, 1e-13);
+      bool over_budget = false;
       for (int steps : counts) {
+        if (over_budget) {
+          WorkPoint skipped;
+          skipped.steps = steps;
+          skipped.failed = skipped.skipped = true;
+          series.points.push_back(skipped);
+          continue;
+        }
         const TestProgram program = program_for(path, steps);
         DriveSettings settings;
         settings.localisation = false;
         const int repeats = options.full ? (steps <= 1000 ? 5 : steps <= 10000 ? 3 : 1) : 3;
         std::vector<double> times;
         DriveRun run;
-        for (int k = 0; k < repeats; ++k) {
+        // Repeats for a stable median, unless one run already takes long enough to time.
+        double spent = 0.0;
+        for (int k = 0; k < repeats && spent < 0.25; ++k) {
           const double start = cpu_seconds();
           try {
             run = run_scheme(*model, program, settings);
@@ -157,6 +269,7 @@ std::vector<WorkSeries> run_work_precision(const StudyOptions& options) {
             run.failure = error.what();
           }
           times.push_back(cpu_seconds() - start);
+          spent += times.back();
         }
         std::sort(times.begin(), times.end());
         WorkPoint point;
@@ -172,8 +285,14 @@ std::vector<WorkSeries> run_work_precision(const StudyOptions& options) {
           point.error = std::max(point.error, std::isfinite(e) ? e : INFINITY);
         }
         series.points.push_back(point);
+        over_budget = options.full && point.seconds > options.series_run_budget;
+        if (options.progress && options.full) {
+          std::cerr << "verify:   " << steps << " steps, error " << point.error << ", "
+                    << point.seconds << " s CPU per run\n";
+        }
       }
       fit_order(series, 4);
+      judge_order(series, tolerance_of(which));
       all.push_back(series);
     }
   }
