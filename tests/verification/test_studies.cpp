@@ -107,6 +107,82 @@ TEST_CASE("studies: return mapping converges at first order on the softening she
   }
 }
 
+TEST_CASE("studies: substepping error tracks its tolerance on the strain-controlled path",
+          "[studies][substepping]") {
+  // Error-controlled substepping (Sloan, Abbo & Sheng 2001): the local error of each substep is
+  // kept below the tolerance, so the error of a run against the CVODE reference must scale with
+  // the tolerance and not with the step count. Bounds: within [0.01, 10] x tolerance, and at
+  // least 30x smaller for a 100x smaller tolerance (measured ratios 0.06-0.6).
+  StudyOptions options = tiny();
+  options.step_counts = {10, 20};
+  options.only_path = "strain-path";
+  struct Sweep {
+    const char* base;
+    std::vector<double> tolerances;
+  };
+  const Sweep sweeps[] = {{"mohr-coulomb/substepping", {1e-4, 1e-6, 1e-8}}};
+  for (const Sweep& sweep : sweeps) {
+    std::vector<double> errors;
+    for (double tolerance : sweep.tolerances) {
+      char label[96];
+      if (tolerance == 1e-8) {
+        std::snprintf(label, sizeof label, "%s", sweep.base);  // the default tolerance
+      } else {
+        std::snprintf(label, sizeof label, "%s tol %g", sweep.base, tolerance);
+      }
+      options.only_label = label;
+      const std::vector<WorkSeries> series = run_work_precision(options);
+      REQUIRE(series.size() == 1);
+      for (const WorkPoint& point : series[0].points) {
+        INFO(label << " at " << point.steps << " steps: error " << point.error);
+        REQUIRE_FALSE(point.failed);
+        CHECK(point.error <= 10.0 * tolerance);
+        CHECK(point.error >= 0.01 * tolerance);
+      }
+      CHECK(series[0].agrees);
+      errors.push_back(series[0].points.back().error);
+    }
+    for (std::size_t k = 0; k + 1 < errors.size(); ++k) {
+      const double ratio = sweep.tolerances[k] / sweep.tolerances[k + 1];
+      INFO(sweep.base << ": errors " << errors[k] << " -> " << errors[k + 1]);
+      CHECK(errors[k] / errors[k + 1] >= 0.3 * ratio);
+    }
+  }
+}
+
+TEST_CASE("studies: substepping error of one softening increment tracks its tolerance",
+          "[studies][substepping]") {
+  // One increment of 30 yield strains with shear from the hydrostatic 100 kPa state, softening
+  // model, against the CVODE integration of the same increment: errors must fall with the
+  // tolerance, within [0.001, 10] x tolerance and at least 30x per 100x (measured 0.01-0.04 x
+  // tolerance, 10x per decade).
+  const std::string softening = kMohrCoulomb +
+                                "friction_angle_residual = 20.0\ncohesion_residual = 2.0e3\n"
+                                "softening_rate = 50.0\n";
+  Vector6 increment;
+  increment << 0.3, -1.0, 0.1, 0.0, 0.0, 0.5;
+  increment *= 0.03;
+  MaterialState start;
+  start.stress = -100e3 * identity6();
+  const double tolerances[] = {1e-4, 1e-6, 1e-8};
+  double errors[3];
+  for (int k = 0; k < 3; ++k) {
+    char integration[64];
+    std::snprintf(integration, sizeof integration, "tolerance = %g\n", tolerances[k]);
+    const auto model =
+        build_model({"mcs", "mohr-coulomb-softening", "substepping", softening, integration});
+    const OneStep step = one_step_error(*model, start, increment, 100e3, 1e-12);
+    REQUIRE(step.reference_ok);
+    REQUIRE(step.report.converged);
+    errors[k] = step.error;
+    INFO("tolerance " << tolerances[k] << " error " << errors[k]);
+    CHECK(errors[k] <= 10.0 * tolerances[k]);
+    CHECK(errors[k] >= 1e-3 * tolerances[k]);
+  }
+  CHECK(errors[0] >= 30.0 * errors[1]);
+  CHECK(errors[1] >= 30.0 * errors[2]);
+}
+
 TEST_CASE("studies: fit_order recovers a known slope and skips round-off", "[studies]") {
   WorkSeries series;
   series.floor = 1e-12;
@@ -128,6 +204,8 @@ TEST_CASE("studies: every hard case passes with return mapping; report numbers r
   work.only_label = "mohr-coulomb/return-mapping";
   results.work = run_work_precision(work);
   results.onset = run_localisation(options);
+  StudyOptions maps = options;
+  results.maps = run_iso_error(maps);
 
   int return_mapping = 0;
   for (const HardCaseResult& h : results.hard) {
@@ -165,6 +243,47 @@ TEST_CASE("studies: every hard case passes with return mapping; report numbers r
       std::snprintf(text, sizeof text, "%.3g", results.work[i].order);
       CHECK(report.find("| " + results.work[i].label + " | " + text + " |") != std::string::npos);
     }
+  }
+  // Every work-precision point, and the theory and verdict beside each order in report.md.
+  for (const WorkSeries& series : results.work) {
+    char name[160];
+    std::snprintf(name, sizeof name, "%s/work_precision_%s.csv", directory.c_str(),
+                  series.path.c_str());
+    const auto points = read_csv(name);
+    std::size_t matched = 0;
+    for (const auto& row : points) {
+      if (row[1] != series.label) continue;
+      REQUIRE(matched < series.points.size());
+      const WorkPoint& point = series.points[matched++];
+      CHECK(std::stoi(row[2]) == point.steps);
+      CHECK(std::stod(row[3]) == point.error);
+      CHECK(std::stod(row[4]) == point.seconds);
+    }
+    CHECK(matched == series.points.size());
+    CHECK(report.find(series.theory + " | " + (series.agrees ? "yes" : "**NO**")) !=
+          std::string::npos);
+  }
+  // Every iso-error map cell and the worst error in the report's table.
+  REQUIRE(!results.maps.empty());
+  for (const IsoErrorMap& map : results.maps) {
+    std::string base = map.label;
+    for (char& c : base) {
+      if (c == '/' || c == ' ') c = '_';
+    }
+    const auto cells =
+        read_csv(directory + "/iso_error_" + base + "_" + map.start + "_" + map.kind + ".csv");
+    REQUIRE(cells.size() == map.axis_a.size() * map.axis_b.size());
+    for (std::size_t i = 0; i < map.axis_a.size(); ++i) {
+      for (std::size_t j = 0; j < map.axis_b.size(); ++j) {
+        const double value = std::stod(cells[i * map.axis_b.size() + j][2]);
+        const double expected = map.error[i][j];
+        CHECK(((std::isnan(value) && std::isnan(expected)) || value == expected));
+      }
+    }
+    char worst[32];
+    std::snprintf(worst, sizeof worst, "%.3g", map.worst);
+    CHECK(report.find("| " + map.label + " | " + map.start + " | " + map.kind + " | " + worst +
+                      " |") != std::string::npos);
   }
   const auto onset = read_csv(directory + "/localisation.csv");
   REQUIRE(onset.size() == results.onset.size());
