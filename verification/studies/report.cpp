@@ -109,6 +109,19 @@ std::string write_report(const StudyResults& results, const StudyOptions& option
          << " | " << number(h.violation_bound) << " | " << h.iterations << " | " << h.note
          << " |\n";
     }
+    md << "\nBrittle softening is tested twice. `brittle-softening` drives the very brittle "
+          "material (η = 60, φ_r = 3°, c_r = 0) under full strain control, where a material point "
+          "always has a return-mapping solution while the softening is slower than the elastic "
+          "stiffness: that is the scheme's test, against the reference with the path bound. "
+          "`brittle-snap-back` is the same material in drained triaxial compression: with the "
+          "lateral stress held it snaps back at its peak (closed form in the case description), "
+          "no state at the end of the next step satisfies the control for any scheme, and the "
+          "case passes when the driver stops at the closed-form peak saying that the control has "
+          "no solution (a material instability), not when a scheme gets past it. Random states: "
+       << (options.full   ? "10⁵"
+           : options.tiny ? "500"
+                          : "up to 10⁴ within a CPU budget per scheme")
+       << " (the full suite runs 10⁵ with 1000 compared with the reference).\n";
     md << "\nCases:\n\n";
     std::set<std::string> described;
     for (const HardCaseResult& h : results.hard) {
