@@ -429,7 +429,7 @@ std::vector<HardCaseResult> run_hard_cases(const StudyOptions& options) {
     guarded("random-states", scheme, [&] {
       return run_random_case(scheme, random_count, random_compared, yield_strain,
                              options.reference_rtol,
-                             options.full   ? INFINITY
+                             options.full   ? 600.0
                              : options.tiny ? 1.0
                                             : 6.0);
     });
