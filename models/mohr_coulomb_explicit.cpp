@@ -59,6 +59,11 @@
 //     [0.1, 2] (not above 1 right after a rejection), dT >= 1e-12 of the increment (a substep
 //     straddling an edge has an error of order dT whatever its position, so tight tolerances need
 //     tiny substeps there);
+//   * a substep whose two evaluations see different loading sets (an edge reached or left
+//     inside it) is halved until the edge is within the surface tolerance of its start: accepted
+//     straddling substeps make the state chatter across the edge with a biased error per
+//     crossing (measured: errors flat at 3e-3 for tolerances 1e-3 to 1e-6 on a softening path
+//     along the compression meridian, now about 0.6 x tolerance);
 //   * after every accepted substep the drift is removed (mohr_coulomb_correct_drift).
 //   * at most kMaximumSubsteps substeps (accepted or rejected): then converged = false and the
 //     state reached so far is returned (finite, never NaN).
@@ -89,7 +94,7 @@ double pegasus(const MohrCoulombStrength& strength, const Vector6& stress,
   for (int iteration = 0; iteration < 100; ++iteration) {
     a = high - f_high * (high - low) / (f_high - f_low);
     const double f = mohr_coulomb_yield(stress + a * elastic_increment, strength);
-    if (std::abs(f) <= tolerance || high - low <= 1e-15) break;
+    if (std::abs(f) <= tolerance || std::abs(high - low) <= 1e-15) break;
     if (f * f_high < 0.0) {
       low = high;
       f_low = f_high;
@@ -124,6 +129,20 @@ double elastic_fraction(const MohrCoulombStrength& strength, const Vector6& stre
   }
   if (f_low >= -tolerance) return 0.0;
   return pegasus(strength, stress, elastic_increment, low, 1.0, f_low, f_end, tolerance);
+}
+
+// The Lode angle of Eq 3.56 from the sorted principal stresses, theta = pi/6 + atan(mu / sqrt 3)
+// with Lode's parameter mu = (2 sigma_2 - sigma_1 - sigma_3) / (sigma_1 - sigma_3): the same angle
+// as the acos form but well conditioned at the meridians, where the acos turns a perturbation h of
+// the stress into sqrt(h) of the angle. The fit of the correction (Eqs 3.73-3.77) is then
+// Lipschitz in the stress at the compression corner, and so is the central-difference tangent the
+// mixed-control driver iterates with.
+double lode_from_principal(const Vector6& stress, double fallback) {
+  const Vector3 principal = spectral_decomposition(stress).values;
+  const double spread = principal(0) - principal(2);
+  if (!(spread > 0.0)) return fallback;
+  const double mu = (2.0 * principal(1) - principal(0) - principal(2)) / spread;
+  return M_PI / 6.0 + std::atan(std::clamp(mu, -1.0, 1.0) / std::sqrt(3.0));
 }
 
 Vector6 elastic_increment_of(const MohrCoulombParameters& parameters, const Vector6& strain) {
@@ -213,12 +232,13 @@ UpdateReport thesis_explicit_update(const MohrCoulombParameters& parameters,
 
   const MohrCoulombStrength end = strength_at(parameters, plastic_strain);
   Invariants inv = invariants(stress);
-  DruckerPragerFit fit = drucker_prager_fit(end.friction, end.cohesion, inv.lode);
+  DruckerPragerFit fit =
+      drucker_prager_fit(end.friction, end.cohesion, lode_from_principal(stress, inv.lode));
   if (-fit.alpha * inv.I1 + fit.k < 0.0) {                       // Eq 3.73
     stress -= (inv.I1 - fit.k / fit.alpha) / 3.0 * identity6();  // Eq 3.74
     report.region = Region::apex;
     inv = invariants(stress);
-    fit = drucker_prager_fit(end.friction, end.cohesion, inv.lode);
+    fit = drucker_prager_fit(end.friction, end.cohesion, lode_from_principal(stress, inv.lode));
   }
   const double root = std::sqrt(inv.J2);
   if (-fit.alpha * inv.I1 + fit.k < root) {                              // Eq 3.75
@@ -287,6 +307,16 @@ UpdateReport substepping_update(const MohrCoulombParameters& parameters,
     if (!std::isfinite(error)) {
       report.converged = false;
       break;
+    }
+    // An active-set change inside the substep (an edge reached or left): the two evaluations
+    // belong to different branches, modified Euler is then only as accurate as its estimate
+    // (not an order better) and accepting such substeps lets the state chatter across the edge,
+    // each crossing adding a biased error of the tolerance. Halve until the start lies within
+    // the surface tolerance of the edge, where the edge set is taken from the start.
+    if (first_set != second_set && step > kMinimumSubstep) {
+      step = std::max(0.5 * step, kMinimumSubstep);
+      rejected_last = true;
+      continue;
     }
     if (error > tolerance && step > kMinimumSubstep) {
       step = std::max(std::max(0.9 * std::sqrt(tolerance / error), 0.1) * step, kMinimumSubstep);
