@@ -31,6 +31,9 @@ Simulator driver_simulator(const CalibrationProblem& problem) {
   shared->experiments = problem.experiments;
   shared->make_model = problem.make_model;
   shared->settings.localisation = false;
+  // A trial parameter set may be brittle enough to snap back at its peak; its curve then drops
+  // there, and the fit moves on rather than failing.
+  shared->settings.stepper.snap_through = true;
   return [shared](const std::vector<double>& values, std::size_t experiment, Curve& curve) {
     // One model per parameter set, shared by the experiments of one evaluation.
     if (!shared->model || shared->model_values != values) {

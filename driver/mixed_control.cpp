@@ -107,13 +107,16 @@ bool MixedControlStepper::substep(const Segment& segment, const Vector6& target,
   }
   // At a softening peak the residual of the one stress-controlled component has a kink (elastic
   // slope on one side, softening on the other) and Newton can cycle between the two branches
-  // for ever; a bracketed root search finds the root Newton misses.
-  if (!solved && count == 1 &&
-      !bracketed_solve(point.material, basis, stress_index[0], target, context, increment, after,
-                       outcome)) {
-    return false;
+  // for ever; a bracketed root search finds the root Newton misses. Only where the rate problem
+  // has a loading branch: under snap-back a root may still exist far out on the softened branch,
+  // and reaching it is a jump of the response, taken only when the caller asks for it
+  // (snap_through); otherwise the cut-backs run out and report the snap-back.
+  if (!solved && count == 1 && (settings_.snap_through || rate_solution_exists(segment, point)) &&
+      bracketed_solve(point.material, basis, stress_index[0], target, context, increment, after,
+                      outcome)) {
+    solved = true;
   }
-  if (!solved && count != 1) return false;
+  if (!solved) return false;
   if (fraction > 0.0) {
     for (int k = 0; k < count; ++k) {
       predicted_(stress_index[k]) = increment(stress_index[k]) / fraction;

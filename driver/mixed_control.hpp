@@ -19,6 +19,11 @@ struct StepperSettings {
   double residual_tolerance = 1.0e-10;  // relative to max(|target|, stress scale)
   int max_iterations = 30;
   int max_cutbacks = 20;
+  // Under snap-back (no loading branch meets the prescribed rates) jump to a root on the
+  // softened branch instead of stopping: the response drops at the peak, as a brittle specimen's
+  // does in a stress-controlled cell. The calibration sets it, so that every trial material has a
+  // curve to compare.
+  bool snap_through = false;
 };
 
 struct PointState {

@@ -90,10 +90,13 @@ TEST_CASE("Mohr-Coulomb drained triaxial peaks equal the closed-form strengths",
 
 // A softening peak reached from the elastic side: the residual of the held lateral stress has a
 // kink there (elastic slope before, softening after) on which Newton alone cycles; the stepper's
-// bracketed search must find the root without cut-back failure. The material is the start point
-// of the calibration test (tests/driver/test_calibration_model.cpp), where this first showed:
-// Newton alone failed at step 295 of 400 at 200 kPa. The peak is the closed-form compression
-// strength with the peak c and phi, met within one strain step's share of the elastic slope.
+// bracketed search must find the root. The material is the start point of the calibration test
+// (tests/driver/test_calibration_model.cpp), where Newton alone failed at step 295 of 400 at
+// 200 kPa. By the snap-back condition of tests/driver/test_snap_back.cpp this material snaps
+// back at its peak for eta above 79.4 (50 kPa), 45.9 (100 kPa) and 24.9 (200 kPa); eta = 25, so
+// at 200 kPa the driver stops with the snap-back message unless snap_through is set, and then
+// the curve drops at the peak. The peak is the closed-form compression strength with the peak c
+// and phi, met within one strain step's share of the elastic slope.
 TEST_CASE("softening triaxial compression passes the peak with the lateral stress held",
           "[driver][mohr-coulomb][mixed]") {
   const double friction = 33.0 * M_PI / 180.0;
@@ -103,27 +106,38 @@ TEST_CASE("softening triaxial compression passes the peak with the lateral stres
       "cohesion_residual = 2.0e3\nfriction_angle_residual = 17.0\n"
       "dilation_angle_residual = 5.0\nsoftening_rate = 25.0\n";
   for (double confining : {50.0e3, 100.0e3, 200.0e3}) {
-    INFO(confining);
-    Config config = Config::from_string(
-        text + "[test]\ntype = \"triaxial-compression\"\nconfining_stress = " +
-            std::to_string(confining) + "\naxial_strain = 0.05\nsteps = 400\n",
-        "softening.toml");
-    ConfigSection section = config.section("material");
-    ConfigSection integration = config.section_or_empty("integration");
-    const auto model = make_model(section, integration);
-    const TestProgram program = read_test_program(config);
-    config.reject_unknown();
-    const DriveRun run = run_scheme(*model, program);
-    REQUIRE_FALSE(run.failed);
-    const double s = std::sin(friction), c = std::cos(friction);
-    const double strength = (2.0 * confining * s + 2.0 * kCohesion * c) / (1.0 - s);
-    const DriveSummary summary = summarise(run);
-    CHECK(summary.peak_q == Approx(strength).epsilon(5e-3));
-    CHECK(summary.peak_q <= strength * (1.0 + 1e-9));
-    CHECK(summary.residual_q < 0.9 * summary.peak_q);
-    for (const DriveRow& row : run.rows) {
-      const Vector6 stress = components_from_mandel(row.state.stress);
-      CHECK(std::abs(0.5 * (stress(0) + stress(2)) + confining) <= 1e-10 * confining);
+    for (bool snap_through : {false, true}) {
+      INFO(confining << (snap_through ? " with snap-through" : ""));
+      Config config = Config::from_string(
+          text + "[test]\ntype = \"triaxial-compression\"\nconfining_stress = " +
+              std::to_string(confining) + "\naxial_strain = 0.05\nsteps = 400\n",
+          "softening.toml");
+      ConfigSection section = config.section("material");
+      ConfigSection integration = config.section_or_empty("integration");
+      const auto model = make_model(section, integration);
+      const TestProgram program = read_test_program(config);
+      config.reject_unknown();
+      DriveSettings settings;
+      settings.localisation = false;
+      settings.stepper.snap_through = snap_through;
+      const DriveRun run = run_scheme(*model, program, settings);
+      const double s = std::sin(friction), c = std::cos(friction);
+      const double strength = (2.0 * confining * s + 2.0 * kCohesion * c) / (1.0 - s);
+      if (confining == 200.0e3 && !snap_through) {
+        REQUIRE(run.failed);
+        CHECK_THAT(run.failure, Catch::Matchers::Contains("snap-back"));
+        CHECK(invariants(run.rows.back().state.stress).q == Approx(strength).epsilon(5e-3));
+        continue;
+      }
+      REQUIRE_FALSE(run.failed);
+      const DriveSummary summary = summarise(run);
+      CHECK(summary.peak_q == Approx(strength).epsilon(5e-3));
+      CHECK(summary.peak_q <= strength * (1.0 + 1e-9));
+      CHECK(summary.residual_q < 0.9 * summary.peak_q);
+      for (const DriveRow& row : run.rows) {
+        const Vector6 stress = components_from_mandel(row.state.stress);
+        CHECK(std::abs(0.5 * (stress(0) + stress(2)) + confining) <= 1e-10 * confining);
+      }
     }
   }
 }
