@@ -26,9 +26,13 @@ const std::string kMohrCoulombSoftening =
 const std::string kDruckerPrager =
     "E = 20.0e6\nnu = 0.3\nfriction_coefficient = 0.6\ndilatancy_coefficient = 0.2\nstrength = "
     "20.0e3\nhardening_modulus = -2.0e5\n";
+// Viscosity 20 s: the relaxation time sigma_0 eta / (E/3 + H) is then 0.31 s, a third of the
+// paths' 1 s duration, so the step counts of the sweep (time steps 0.1 s and below) resolve it and
+// backward Euler shows its first order. With 0.05 s (relaxation time 7.7e-4 s) every step was
+// far longer than the relaxation and the error fell as tau^2/dt: an order of -1, not a defect.
 const std::string kPerzyna =
     "E = 20.0e6\nnu = 0.3\nyield_stress = 100.0e3\nhardening_modulus = -200.0e3\nviscosity = "
-    "0.05\nexponent = 1.0\n";
+    "20.0\nexponent = 1.0\n";
 
 std::string tolerance_text(double tolerance) {
   char text[32];
