@@ -128,6 +128,33 @@ void write_frame(const Engine<2>& engine, const std::string& path) {
 }
 }  // namespace
 
+nlohmann::json write_case_outputs(const CaseLoop& loop, const LoopResult& result,
+                                  const CaseFigure& figure, bool plots,
+                                  const std::string& directory) {
+  const std::string dir = directory + "/";
+  write_atomically(dir + "history.csv", history_text(loop.columns, result.rows));
+  nlohmann::json figures = nlohmann::json::array();
+  if (!plots) return figures;
+  std::ostringstream script;
+  script << "set datafile separator ','\nset grid\nset key below\n"
+         << "set xlabel '" << figure.x_label << "'\nset ylabel '" << figure.y_label << "'\n"
+         << "set title '" << figure.title << "'\nplot ";
+  const std::string file = "'" + dir + "history.csv'";
+  for (int k = 0; k < loop.cases; ++k) {
+    const std::string select = "($1==" + std::to_string(k) + "?";
+    script << (k ? ", " : "") << file << " using " << select << "$3*100:1/0):($"
+           << figure.measured_column << "/1e3) with points pt 7 ps 0.5 lc " << k + 1 << " title '"
+           << figure.case_labels[k] << "'";
+    if (figure.reference_column > 0) {
+      script << ", " << file << " using " << select << "$3*100:1/0):($" << figure.reference_column
+             << "/1e3) with lines lw 1.5 dt 2 lc rgb 'black' "
+             << (k ? "notitle" : "title '" + figure.reference_title + "'");
+    }
+  }
+  if (run_gnuplot(script.str(), dir + figure.file)) figures.push_back(figure.file);
+  return figures;
+}
+
 PhysicsSettings read_element_head(Config& config, const char* type, std::unique_ptr<Model>& model) {
   ConfigSection scene = config.section("scene");
   scene.choice("type", {type});

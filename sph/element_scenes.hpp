@@ -73,6 +73,20 @@ LoopResult run_cases(const CaseLoop& loop, const RunOptions& options);
 std::string history_text(const std::vector<std::string>& columns,
                          const std::vector<std::vector<double>>& rows);
 
+// The figure of an element scene: one curve per loading case (column `measured_column` of
+// history.csv, 1-based, against the strain in column 3) with its reference as a dashed line
+// when `reference_column` is non-zero.
+struct CaseFigure {
+  std::string file, title, x_label, y_label, reference_title;
+  std::vector<std::string> case_labels;
+  int measured_column = 0, reference_column = 0;
+};
+// Writes history.csv and, when `plots`, the figure into `directory`; returns the figures
+// written (for summary.json).
+nlohmann::json write_case_outputs(const CaseLoop& loop, const LoopResult& result,
+                                  const CaseFigure& figure, bool plots,
+                                  const std::string& directory);
+
 // The summary keys every scene has (scene, particles, steps, wall time, throughput).
 nlohmann::json common_summary(const CaseLoop& loop, const LoopResult& result, const Model& model);
 

@@ -263,30 +263,23 @@ nlohmann::json run_element_test(Config& config, const RunOptions& options) {
     summary["max_curve_error"] = worst_curve;
   }
 
-  const std::string dir = options.directory + "/";
-  write_atomically(dir + "history.csv", history_text(loop.columns, result.rows));
-  std::vector<std::string> figures;
-  if (spec.plots) {
-    std::ostringstream script;
-    script << "set datafile separator ','\nset grid\nset key below\n"
-           << "set xlabel 'axial strain (%)'\nset ylabel 'axial stress (kPa)'\n"
-           << "set title 'SPH element test, " << model->name() << "'\nplot ";
-    for (int k = 0; k < loop.cases; ++k) {
-      const std::string file = "'" + dir + "history.csv'";
-      const std::string select = "($1==" + std::to_string(k) + "?";
-      script << (k ? ", " : "") << file << " using " << select << "$3*100:1/0):($4/1e3)"
-             << " with points pt 7 ps 0.4 lc " << k + 1 << " title 'SPH " << spec.strain_rates[k]
-             << " /s'";
-      if (perzyna) {
-        script << ", " << file << " using " << select << "$3*100:1/0):($12/1e3)"
-               << " with lines lw 1.5 dt 2 lc rgb 'black' "
-               << (k ? "notitle" : "title 'homogeneous solution'");
-      }
-    }
-    if (run_gnuplot(script.str(), dir + "axial_stress.png")) figures.push_back("axial_stress.png");
+  std::vector<std::string> labels;
+  for (double rate : spec.strain_rates) {
+    std::ostringstream label;
+    label << "SPH " << rate << " /s";
+    labels.push_back(label.str());
   }
-  summary["figures"] = figures;
-  write_atomically(dir + "summary.json", summary.dump(2) + "\n");
+  CaseFigure figure;
+  figure.file = "axial_stress.png";
+  figure.title = "SPH element test, " + std::string(model->name());
+  figure.x_label = "axial strain (%)";
+  figure.y_label = "axial stress (kPa)";
+  figure.case_labels = labels;
+  figure.measured_column = kAxial + 1;
+  figure.reference_column = perzyna ? kAnalytic + 1 : 0;
+  figure.reference_title = "homogeneous solution";
+  summary["figures"] = write_case_outputs(loop, result, figure, spec.plots, options.directory);
+  write_atomically(options.directory + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }
 

@@ -228,30 +228,23 @@ nlohmann::json run_simple_shear(Config& config, const RunOptions& options) {
     summary["max_curve_error"] = worst_curve;
   }
 
-  const std::string dir = options.directory + "/";
-  write_atomically(dir + "history.csv", history_text(loop.columns, result.rows));
-  std::vector<std::string> figures;
-  if (spec.plots) {
-    std::ostringstream script;
-    script << "set datafile separator ','\nset grid\nset key below\n"
-           << "set xlabel 'shear strain eps_xy (%)'\nset ylabel 'shear stress sig_xy (kPa)'\n"
-           << "set title 'SPH simple shear, " << model->name() << "'\nplot ";
-    for (int k = 0; k < loop.cases; ++k) {
-      const std::string file = "'" + dir + "history.csv'";
-      const std::string select = "($1==" + std::to_string(k) + "?";
-      script << (k ? ", " : "") << file << " using " << select << "$3*100:1/0):($4/1e3)"
-             << " with points pt 7 ps 0.5 lc " << k + 1 << " title 'SPH "
-             << spec.normal_stresses[k] / 1e3 << " kPa'";
-      if (analytic) {
-        script << ", " << file << " using " << select << "$3*100:1/0):($11/1e3)"
-               << " with lines lw 1.5 dt 2 lc rgb 'black' "
-               << (k ? "notitle" : "title 'closed form'");
-      }
-    }
-    if (run_gnuplot(script.str(), dir + "shear_stress.png")) figures.push_back("shear_stress.png");
+  std::vector<std::string> labels;
+  for (double normal : spec.normal_stresses) {
+    std::ostringstream label;
+    label << "SPH " << normal / 1e3 << " kPa";
+    labels.push_back(label.str());
   }
-  summary["figures"] = figures;
-  write_atomically(dir + "summary.json", summary.dump(2) + "\n");
+  CaseFigure figure;
+  figure.file = "shear_stress.png";
+  figure.title = "SPH simple shear, " + std::string(model->name());
+  figure.x_label = "shear strain eps_xy (%)";
+  figure.y_label = "shear stress sig_xy (kPa)";
+  figure.case_labels = labels;
+  figure.measured_column = kShear + 1;
+  figure.reference_column = analytic ? kAnalytic + 1 : 0;
+  figure.reference_title = "closed form";
+  summary["figures"] = write_case_outputs(loop, result, figure, spec.plots, options.directory);
+  write_atomically(options.directory + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }
 
