@@ -40,8 +40,8 @@ struct StepContext {
 
 struct UpdateReport {
   Region region = Region::elastic;
-  int iterations = 0;       // local Newton iterations or substeps
-  bool converged = true;    // false: the caller must cut the step back
+  int iterations = 0;     // local Newton iterations or substeps
+  bool converged = true;  // false: the caller must cut the step back
 };
 
 class Model {
@@ -87,9 +87,9 @@ class Model {
   virtual void rates(const MaterialState& state, const Vector6& strain_rate, unsigned active,
                      const StepContext& context, Vector6& stress_rate,
                      double* internal_rate) const = 0;
-  // Added beside the rate form above. Koiter margins of an active set at a strain rate, for the
-  // reference's root functions: margins[i] for every active surface i, positive while the set
-  // keeps loading and crossing zero where surface i should leave it (its plastic multiplier,
+  // Koiter margins of an active set at a strain rate, for the reference's root functions:
+  // margins[i] for every active surface i, positive while the set keeps loading and crossing
+  // zero where surface i should leave it (its plastic multiplier,
   // scaled to be dimensionless; at a vertex whose multipliers are not unique, a margin of the
   // vertex's loading condition). Continuous along a path with a fixed set. Returns false when
   // the model gives none; the reference then uses a finite-difference indicator.
@@ -104,12 +104,13 @@ class Model {
 template <class Derived>
 class ModelBase : public Model {
  public:
-  void update_many(std::size_t count, const MaterialState* before,
-                   const Vector6* strain_increments, const StepContext& context,
-                   MaterialState* after, UpdateReport* reports) const final {
+  void update_many(std::size_t count, const MaterialState* before, const Vector6* strain_increments,
+                   const StepContext& context, MaterialState* after,
+                   UpdateReport* reports) const final {
     const Derived& self = static_cast<const Derived&>(*this);
     for (std::size_t i = 0; i < count; ++i) {
-      reports[i] = self.Derived::update(before[i], strain_increments[i], context, after[i], nullptr);
+      reports[i] =
+          self.Derived::update(before[i], strain_increments[i], context, after[i], nullptr);
     }
   }
 };

@@ -25,7 +25,6 @@ void mohr_coulomb_rates(const MohrCoulombParameters& parameters, const MaterialS
 Matrix6 mohr_coulomb_continuum_tangent(const MohrCoulombParameters& parameters,
                                        const MaterialState& state);
 
-// Added beside the fixed declarations above.
 // A surface counts as reached when F >= -kMohrCoulombActiveTolerance * (stress scale), the
 // scale being max |sigma_a| + c cos(phi).
 constexpr double kMohrCoulombActiveTolerance = 1e-8;

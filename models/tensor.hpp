@@ -30,8 +30,8 @@ Matrix6 mandel_tangent_from_components(const Matrix6& component_tangent);
 
 // Second-order identity in Mandel form, and the fourth-order projectors.
 Vector6 identity6();
-Matrix6 volumetric_projector();   // (1/3) I (x) I
-Matrix6 deviatoric_projector();   // I_sym - (1/3) I (x) I
+Matrix6 volumetric_projector();  // (1/3) I (x) I
+Matrix6 deviatoric_projector();  // I_sym - (1/3) I (x) I
 Vector6 deviator(const Vector6& mandel);
 double trace(const Vector6& mandel);
 
@@ -43,7 +43,7 @@ struct Invariants {
   double J3 = 0.0;
   double p = 0.0;
   double q = 0.0;
-  double lode = 0.0;  // radians, Eq 3.56, in [0, pi/3]; 0 when the deviator vanishes
+  double lode = 0.0;          // radians, Eq 3.56, in [0, pi/3]; 0 when the deviator vanishes
   bool lode_defined = false;  // false when J2 is too small for the Lode angle to mean anything
 };
 Invariants invariants(const Vector6& mandel);
@@ -62,11 +62,10 @@ struct Spectral {
   Matrix3 vectors;
 };
 Spectral spectral_decomposition(const Vector6& mandel);
-// Added beside it: the same result from Eigen's iterative (QL) solver, whose eigenvalues are
-// accurate to round-off of |sigma| also at (near) repeated eigenvalues, where the closed form
-// above loses up to half the digits (errors of order sqrt(eps) |sigma|). For the rate form that
-// the reference integrates: its edge and apex surfaces are differences of nearly equal
-// eigenvalues.
+// The same result from Eigen's iterative (QL) solver, whose eigenvalues are accurate to
+// round-off of |sigma| also at (near) repeated eigenvalues, where the closed form above loses up
+// to half the digits (errors of order sqrt(eps) |sigma|). For the rate form that the reference
+// integrates: its edge and apex surfaces are differences of nearly equal eigenvalues.
 Spectral spectral_decomposition_accurate(const Vector6& mandel);
 Vector6 reconstruct(const Vector3& values, const Matrix3& vectors);
 
