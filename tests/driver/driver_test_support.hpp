@@ -14,6 +14,7 @@
 #include "driver/drive.hpp"
 #include "driver/loading.hpp"
 #include "models/linear_elastic.hpp"
+#include "models/model_factory.hpp"
 #include "tests/run_executable.hpp"
 
 namespace shearband::testing {
@@ -21,6 +22,21 @@ namespace shearband::testing {
 inline TestProgram program_from(const std::string& toml) {
   Config config = Config::from_string(toml, "test.toml");
   return read_test_program(config);
+}
+
+// A model and its loading program from one TOML text ([material], [integration], [test] or
+// [[stage]]), every key checked as `shearband drive` checks it.
+struct DriveCase {
+  std::unique_ptr<Model> model;
+  TestProgram program;
+};
+inline DriveCase drive_case(const std::string& toml, const std::string& name = "test.toml") {
+  Config config = Config::from_string(toml, name);
+  ConfigSection material = config.section("material");
+  ConfigSection integration = config.section_or_empty("integration");
+  DriveCase result{make_model(material, integration), read_test_program(config)};
+  config.reject_unknown();
+  return result;
 }
 
 inline std::string temporary_path(const std::string& name) {
@@ -34,7 +50,9 @@ inline std::string write_temporary(const std::string& name, const std::string& t
 }
 
 using shearband_test::Run;
-inline Run run_executable(const std::string& arguments) { return shearband_test::run(arguments); }
+inline Run run_executable(const std::string& arguments) {
+  return shearband_test::run(arguments);
+}
 
 inline Vector6 tensor_components(const Vector6& mandel) {
   return components_from_mandel(mandel);

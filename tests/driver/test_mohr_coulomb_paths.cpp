@@ -108,15 +108,12 @@ TEST_CASE("softening triaxial compression passes the peak with the lateral stres
   for (double confining : {50.0e3, 100.0e3, 200.0e3}) {
     for (bool snap_through : {false, true}) {
       INFO(confining << (snap_through ? " with snap-through" : ""));
-      Config config = Config::from_string(
-          text + "[test]\ntype = \"triaxial-compression\"\nconfining_stress = " +
-              std::to_string(confining) + "\naxial_strain = 0.05\nsteps = 400\n",
-          "softening.toml");
-      ConfigSection section = config.section("material");
-      ConfigSection integration = config.section_or_empty("integration");
-      const auto model = make_model(section, integration);
-      const TestProgram program = read_test_program(config);
-      config.reject_unknown();
+      const DriveCase softening =
+          drive_case(text + "[test]\ntype = \"triaxial-compression\"\nconfining_stress = " +
+                         std::to_string(confining) + "\naxial_strain = 0.05\nsteps = 400\n",
+                     "softening.toml");
+      const auto& model = softening.model;
+      const TestProgram& program = softening.program;
       DriveSettings settings;
       settings.localisation = false;
       settings.stepper.snap_through = snap_through;

@@ -16,18 +16,15 @@ TEST_CASE("Perzyna triaxial: backward Euler converges to the reference at first 
   // Measured: 9.86e-3, 4.85e-3, 2.54e-3 for 50, 100, 200 steps (order 0.98).
   std::vector<double> errors;
   for (int steps : {50, 100, 200}) {
-    Config config = Config::from_string(
+    const DriveCase perzyna = drive_case(
         "[material]\nmodel = \"von-mises-perzyna\"\nE = 80.0e6\nnu = 0.2\nyield_stress = 400.0e3\n"
         "hardening_modulus = -400.0e3\nviscosity = 0.05\nexponent = 1.0\n"
         "[test]\ntype = \"triaxial-compression\"\nconfining_stress = 100.0e3\naxial_strain = "
         "0.02\nduration = 0.02\nsteps = " +
             std::to_string(steps) + "\n",
         "perzyna.toml");
-    ConfigSection material = config.section("material");
-    ConfigSection integration = config.section_or_empty("integration");
-    const auto model = make_model(material, integration);
-    const TestProgram program = read_test_program(config);
-    config.reject_unknown();
+    const auto& model = perzyna.model;
+    const TestProgram& program = perzyna.program;
     const DriveRun run = run_scheme(*model, program);
     REQUIRE_FALSE(run.failed);
     const MaterialState initial = initial_state(*model, program);
@@ -65,13 +62,10 @@ TEST_CASE("Perzyna triaxial: backward Euler is pre-asymptotic while dt >> tau, f
              "= 0.05\nsteps = " +
              std::to_string(n) + "\n";
     };
-    Config config = Config::from_string(text(steps), "perzyna.toml");
-    ConfigSection material = config.section("material");
-    ConfigSection integration = config.section_or_empty("integration");
-    const auto model = make_model(material, integration);
-    const TestProgram program = read_test_program(config);
-    Config fine_config = Config::from_string(text(reference_steps), "perzyna.toml");
-    const TestProgram fine = read_test_program(fine_config);
+    const DriveCase perzyna = drive_case(text(steps), "perzyna.toml");
+    const auto& model = perzyna.model;
+    const TestProgram& program = perzyna.program;
+    const TestProgram fine = drive_case(text(reference_steps), "perzyna.toml").program;
     const DriveRun run = run_scheme(*model, program);
     REQUIRE_FALSE(run.failed);
     const ReferenceRun reference = run_reference(*model, fine, initial_state(*model, fine), 1e-10);

@@ -205,15 +205,12 @@ TEST_CASE(
     const double fraction = (time - times[row]) / (times[row + 1] - times[row]);
     return values[row] + (values[row + 1] - values[row]) * fraction;
   };
-  Config config = Config::from_string(material_text("mohr-coulomb-softening") +
-                                          "[test]\ntype = \"table\"\nfile = \"" + table +
-                                          "\"\nsteps_per_row = 50\nconfining_stress = 100e3\n",
-                                      "table.toml");
-  ConfigSection material = config.section("material");
-  ConfigSection integration = config.section_or_empty("integration");
-  const auto model = make_model(material, integration);
-  const TestProgram program = read_test_program(config);
-  config.reject_unknown();
+  const DriveCase tabled =
+      drive_case(material_text("mohr-coulomb-softening") + "[test]\ntype = \"table\"\nfile = \"" +
+                     table + "\"\nsteps_per_row = 50\nconfining_stress = 100e3\n",
+                 "table.toml");
+  const auto& model = tabled.model;
+  const TestProgram& program = tabled.program;
   const DriveRun run = run_scheme(*model, program);
   REQUIRE_FALSE(run.failed);
   const ReferenceRun reference =
