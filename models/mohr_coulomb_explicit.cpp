@@ -17,6 +17,12 @@
 //     strength at the updated eps_p_eq. No Jaumann terms (SPH adds those).
 // Region: plane, edge when the substitution was taken, apex after the tension-crack correction.
 //
+// What the scheme converges to (tests/driver/test_thesis_explicit_paths.cpp): on a face and on a
+// meridian under symmetric loading, the reference solution (first order or better). Along an edge
+// off the meridian, not: the face step carries the state across the edge, Eq 3.76 scales it back
+// without plastic strain, and the state hovers just off the edge with eps_p_eq growing slower
+// than under Koiter's rule, an error that does not fall with the step size.
+//
 // How the printed equations are read (each choice says why):
 //   * Eq 3.63 prints 3K sin(phi) in the plastic term; D dg/dsigma has 3K dg/dI1 = 3K sin(psi), so
 //     sin(psi) is used (they differ only for non-associated flow).
@@ -134,11 +140,14 @@ double elastic_fraction(const MohrCoulombStrength& strength, const Vector6& stre
 // The Lode angle of Eq 3.56 from the sorted principal stresses, theta = pi/6 + atan(mu / sqrt 3)
 // with Lode's parameter mu = (2 sigma_2 - sigma_1 - sigma_3) / (sigma_1 - sigma_3): the same angle
 // as the acos form but well conditioned at the meridians, where the acos turns a perturbation h of
-// the stress into sqrt(h) of the angle. The fit of the correction (Eqs 3.73-3.77) is then
-// Lipschitz in the stress at the compression corner, and so is the central-difference tangent the
-// mixed-control driver iterates with.
+// the stress into sqrt(h) of the angle. The principal values come from the iterative
+// decomposition: the closed-form one loses about sqrt(eps) at a repeated eigenvalue, which is
+// exactly where the angle is needed. The plastic step (its corner test, fit and derivatives) and
+// the correction (Eqs 3.73-3.77) are then Lipschitz in the stress at the meridians, and the
+// mixed-control driver's bisection finds its roots there (with the acos form a strain change of
+// 1e-15 moved the stress by 1e-9 relative, tests/models/test_mohr_coulomb_explicit.cpp).
 double lode_from_principal(const Vector6& stress, double fallback) {
-  const Vector3 principal = spectral_decomposition(stress).values;
+  const Vector3 principal = spectral_decomposition_accurate(stress).values;
   const double spread = principal(0) - principal(2);
   if (!(spread > 0.0)) return fallback;
   const double mu = (2.0 * principal(1) - principal(0) - principal(2)) / spread;
@@ -154,7 +163,8 @@ Vector6 elastic_increment_of(const MohrCoulombParameters& parameters, const Vect
 bool thesis_plastic_step(const MohrCoulombParameters& parameters,
                          const ExplicitSchemeOptions& options, const MohrCoulombStrength& strength,
                          Vector6& stress, double& plastic_strain, const Vector6& strain) {
-  const Invariants inv = invariants(stress);
+  Invariants inv = invariants(stress);
+  if (inv.lode_defined) inv.lode = lode_from_principal(stress, inv.lode);
   const double K = parameters.elastic.bulk, G = parameters.elastic.shear;
   const Vector6 elastic = elastic_increment_of(parameters, strain);
   if (!inv.lode_defined) {

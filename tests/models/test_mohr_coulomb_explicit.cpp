@@ -345,3 +345,34 @@ TEST_CASE("explicit schemes: a path that unloads and reloads is split at its sec
   CHECK((direct.stress - split.stress).norm() <= 1e-8 * split.stress.norm());
   CHECK(direct.internal[0] == Approx(split.internal[0]).epsilon(1e-7));
 }
+
+TEST_CASE("thesis explicit: the update is Lipschitz in the strain on the compression meridian",
+          "[mohr_coulomb_explicit]") {
+  // On a meridian the Lode angle of the acos form (Eq 3.56) turns a round-off perturbation
+  // delta of the stress into sqrt(delta) of the angle, and the Mohr-Coulomb fit has a kink there
+  // (nonzero one-sided slope), so an update that takes the angle from that form answers a
+  // strain perturbation of 1e-15 with a stress change of about 1e-9 relative: the bisection of
+  // the mixed-control driver then finds no root to 1e-10 (the triaxial load-unload-reload path
+  // failed with thesis-explicit). A Lipschitz update changes the stress by at most a stiffness
+  // times the perturbation: bound 10 E h, plus the round-off of the stress itself.
+  MohrCoulombParameters p = parameters(true);
+  const ExplicitSchemeOptions options;
+  const MaterialState state = on_surface(p, 0.01, -150e3, M_PI / 3.0);
+  const Vector6 compression = 1e-5 * in_frame(0.3, 0.3, -1.0);
+  const Vector6 lateral = in_frame(1.0, 1.0, 0.0);
+  MaterialState base, perturbed;
+  const UpdateReport report = thesis_explicit_update(p, options, state, compression, base);
+  REQUIRE(report.region == Region::edge);  // the Drucker-Prager substitution on the meridian
+  const double young = 20e6;
+  double worst_ratio = 0.0;
+  for (double h : {1e-16, 1e-15, 1e-14, 1e-13, 1e-12}) {
+    for (double sign : {1.0, -1.0}) {
+      thesis_explicit_update(p, options, state, compression + sign * h * lateral, perturbed);
+      const double change = (perturbed.stress - base.stress).norm();
+      const double bound = 10.0 * young * h + 1e-14 * base.stress.norm();
+      worst_ratio = std::max(worst_ratio, change / bound);
+    }
+  }
+  INFO("largest stress change / (10 E h + round-off) = " << worst_ratio);
+  CHECK(worst_ratio < 1.0);
+}

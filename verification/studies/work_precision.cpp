@@ -52,16 +52,15 @@ std::vector<ModelCase> work_cases(const std::string& path, const StudyOptions& o
                      scheme, kMohrCoulombSoftening});
   }
   // The substepping tolerance sweep, on the strain-controlled path where nothing but the scheme
-  // makes an error. With softening, tolerances 1e-6 and 1e-7 run into the substep limit at the
-  // compression edge (docs in the report), so that sweep stops at 1e-5 in the quick suite.
+  // makes an error (with softening the shear stage follows the compression edge).
   if (path == "strain-path") {
     for (double tolerance : {1e-4, 1e-6}) {
       cases.push_back({"mohr-coulomb/substepping tol " + tolerance_text(tolerance), "mohr-coulomb",
                        "substepping", kMohrCoulomb,
                        "tolerance = " + tolerance_text(tolerance) + "\n"});
     }
-    std::vector<double> softening = {1e-3, 1e-4, 1e-5};
-    if (options.full) softening.push_back(1e-6);
+    std::vector<double> softening = {1e-3, 1e-4, 1e-5, 1e-6};
+    if (options.full) softening.push_back(1e-7);
     for (double tolerance : softening) {
       cases.push_back({"mohr-coulomb-softening/substepping tol " + tolerance_text(tolerance),
                        "mohr-coulomb-softening", "substepping", kMohrCoulombSoftening,
@@ -187,7 +186,9 @@ void judge_order(WorkSeries& series, double tolerance) {
           "limits any exact integrator to order 2, down to 10 x tolerance";
     }
   } else if (scheme == "thesis-explicit") {
-    series.theory = "forward Euler: order 1";
+    series.theory =
+        "forward Euler: order 1 (as written it does not converge along an edge off the meridian: "
+        "docs/verification.md)";
   } else {
     series.theory = "backward Euler: order 1";
   }
@@ -200,7 +201,9 @@ void judge_order(WorkSeries& series, double tolerance) {
     series.verdict = "error " + tolerance_text(worst) + " above 10 x tolerance";
   } else if (series.fitted_points < 2) {
     // At the reference's round-off at every step count: exact on this path.
-  } else if (!(std::abs(series.order - series.expected_order) <= 0.3)) {
+  } else if (!(series.order >= series.expected_order - 0.3)) {
+    // Faster than theory is not a failure to converge (thesis-explicit under stress control
+    // shows 2); slower is.
     series.verdict = "fitted order " + tolerance_text(series.order) + ", expected " +
                      tolerance_text(series.expected_order);
   }
