@@ -23,6 +23,12 @@ std::unique_ptr<Model> create(ParameterSource& material, ParameterSource& integr
   ExplicitSchemeOptions options;
   options.tolerance = integration.number_or("tolerance", 1e-8, Range::positive());
   options.corner_tolerance = integration.number_or("corner_tolerance", 1e-3, Range::positive());
+  if (scheme == "thesis-explicit") {
+    options.corner_rule =
+        integration.choice_or("corner_rule", "chen-mizuno", {"chen-mizuno", "koiter"}) == "koiter"
+            ? CornerRule::koiter
+            : CornerRule::chen_mizuno;
+  }
   const MohrCoulombScheme chosen = scheme == "thesis-explicit" ? MohrCoulombScheme::thesis_explicit
                                    : scheme == "substepping"   ? MohrCoulombScheme::substepping
                                                                : MohrCoulombScheme::return_mapping;

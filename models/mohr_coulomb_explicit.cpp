@@ -216,6 +216,56 @@ bool thesis_plastic_step(const MohrCoulombParameters& parameters,
   return false;
 }
 
+// The plastic step of CornerRule::koiter: Koiter's rule where planes meet, the thesis' face
+// formula elsewhere. On an edge or the apex (within the rate form's tolerance) one forward
+// Euler step on the rate form's rates for the planes that load. On a face the face formula,
+// unless its step would carry the state across an edge (two principal stresses, read in the
+// start's principal frame, change order): a step that crosses an edge belongs to both of its
+// planes, and taking it on one plane and scaling back (Eq 3.76) is what keeps the Chen-Mizuno
+// rule from converging along edges. Returns whether a corner rule was used.
+bool koiter_plastic_step(const MohrCoulombParameters& parameters,
+                         const ExplicitSchemeOptions& options, const MohrCoulombStrength& strength,
+                         Vector6& stress, double& plastic_strain, const Vector6& strain) {
+  MaterialState state;
+  state.stress = stress;
+  state.internal[0] = plastic_strain;
+  unsigned active =
+      mohr_coulomb_loading_set_on_surface(parameters, state, strain, kMohrCoulombActiveTolerance);
+  if (active == 0u) {
+    stress += elastic_increment_of(parameters, strain);
+    return false;
+  }
+  if (active == 0b001u) {
+    Vector6 face_stress = stress;
+    double face_plastic_strain = plastic_strain;
+    ExplicitSchemeOptions faces_only = options;
+    faces_only.corner_tolerance = 0.0;
+    thesis_plastic_step(parameters, faces_only, strength, face_stress, face_plastic_strain, strain);
+    const Matrix3 frame = spectral_decomposition_accurate(stress).vectors;
+    const Matrix3 end = frame.transpose() * tensor_from_mandel(face_stress) * frame;
+    const unsigned crossed = end(0, 0) < end(1, 1) ? 0b101u  // compression edge, sigma_1 = sigma_2
+                             : end(1, 1) < end(2, 2) ? 0b011u  // extension edge, sigma_2 = sigma_3
+                                                     : 0b001u;
+    double margins[kMohrCoulombSurfaces];
+    const bool both_load =
+        crossed != 0b001u &&
+        mohr_coulomb_loading_margins(parameters, state, strain, crossed, margins) &&
+        margins[0] >= 0.0 && margins[crossed == 0b101u ? 2 : 1] >= 0.0;
+    if (!both_load) {
+      stress = face_stress;
+      plastic_strain = face_plastic_strain;
+      return false;
+    }
+    active = crossed;
+  }
+  Vector6 stress_rate;
+  double internal_rate[kMaxInternal] = {0, 0, 0, 0};
+  mohr_coulomb_rates(parameters, state, strain, active, stress_rate, internal_rate);
+  stress += stress_rate;
+  plastic_strain += internal_rate[0];
+  return true;
+}
+
 }  // namespace
 
 UpdateReport thesis_explicit_update(const MohrCoulombParameters& parameters,
@@ -235,8 +285,11 @@ UpdateReport thesis_explicit_update(const MohrCoulombParameters& parameters,
   const double fraction = elastic_fraction(start, before.stress, elastic, scale);
   Vector6 stress = before.stress + fraction * elastic;
   double plastic_strain = before.internal[0];
-  const bool substituted = thesis_plastic_step(parameters, options, start, stress, plastic_strain,
-                                               (1.0 - fraction) * strain_increment);
+  const Vector6 plastic_part = (1.0 - fraction) * strain_increment;
+  const bool substituted =
+      options.corner_rule == CornerRule::koiter
+          ? koiter_plastic_step(parameters, options, start, stress, plastic_strain, plastic_part)
+          : thesis_plastic_step(parameters, options, start, stress, plastic_strain, plastic_part);
   report.region = substituted ? Region::edge : Region::plane;
   report.iterations = 1;
 

@@ -12,9 +12,17 @@
 
 namespace shearband {
 
+// How thesis_explicit_update treats the edges and the apex of Mohr-Coulomb.
+enum class CornerRule {
+  chen_mizuno,  // the thesis: Drucker-Prager substitution within corner_tolerance (Eqs 3.66-3.72)
+  koiter,       // Koiter's rule on the planes that meet there, from the rate form
+};
+
 struct ExplicitSchemeOptions {
-  double corner_tolerance = 1e-3;  // |sin 3 theta| below which the Drucker-Prager substitution applies
-  double tolerance = 1e-8;         // substepping local relative error tolerance
+  double corner_tolerance =
+      1e-3;                 // |sin 3 theta| below which the Drucker-Prager substitution applies
+  double tolerance = 1e-8;  // substepping local relative error tolerance
+  CornerRule corner_rule = CornerRule::chen_mizuno;
 };
 
 UpdateReport thesis_explicit_update(const MohrCoulombParameters& parameters,

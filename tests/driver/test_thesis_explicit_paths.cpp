@@ -13,7 +13,8 @@
 //     gives; counting the scaling as plastic strain overshoots by 4.5 % instead, and a wider
 //     corner band (Eq 3.72, tolerance 1e-2 or 5e-2) makes it worse (1.20e-2, 1.59e-2). The
 //     scheme as written converges to another solution there; return mapping on the same path
-//     converges (checked below), so the path and the reference are not the cause.
+//     converges (checked below), so the path and the reference are not the cause, and so does
+//     the scheme with Koiter's rule at the edge (corner_rule = "koiter").
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -39,13 +40,14 @@ std::string cyclic(const std::string& scheme, int steps) {
          "\n[[stage]]\ntype = \"triaxial-compression\"\naxial_strain = 0.03\nsteps = " + n + "\n";
 }
 
-std::string edge_path(const std::string& scheme, int steps) {
+std::string edge_path(const std::string& scheme, int steps, const std::string& corner_rule = "") {
   const std::string table = write_temporary(
       "thesis-explicit-edge.csv",
       "time,eps_xx,eps_yy,eps_zz,eps_yz,eps_xz,eps_xy\n0,0,0,0,0,0,0\n1,0.004,-0.02,0.004,0,0,0\n"
       "2,0.004,-0.02,0.004,0.01,0,0.02\n");
-  return kSoftening + "[integration]\nscheme = \"" + scheme +
-         "\"\n[test]\ntype = \"table\"\nfile = \"" + table +
+  const std::string rule = corner_rule.empty() ? "" : "corner_rule = \"" + corner_rule + "\"\n";
+  return kSoftening + "[integration]\nscheme = \"" + scheme + "\"\n" + rule +
+         "[test]\ntype = \"table\"\nfile = \"" + table +
          "\"\nconfining_stress = 100.0e3\nsteps_per_row = " + std::to_string(steps) + "\n";
 }
 
@@ -94,4 +96,11 @@ TEST_CASE("thesis explicit: along a Mohr-Coulomb edge with softening the error d
   const double implicit_fine = error_against_reference(edge_path("return-mapping", 800));
   INFO("return-mapping errors " << implicit_coarse << " " << implicit_fine);
   CHECK(implicit_coarse / implicit_fine > 3.0);
+  // The same scheme with Koiter's rule at the edge (corner_rule = "koiter") converges at first
+  // order: measured 9.3e-4, 2.35e-4 (and 5.8e-5 at 3200), so the edge rule is the whole cause.
+  const double koiter_coarse = error_against_reference(edge_path("thesis-explicit", 200, "koiter"));
+  const double koiter_fine = error_against_reference(edge_path("thesis-explicit", 800, "koiter"));
+  INFO("Koiter corner rule errors " << koiter_coarse << " " << koiter_fine);
+  CHECK(koiter_fine < 5e-4);
+  CHECK(koiter_coarse / koiter_fine > 3.0);
 }

@@ -376,3 +376,48 @@ TEST_CASE("thesis explicit: the update is Lipschitz in the strain on the compres
   INFO("largest stress change / (10 E h + round-off) = " << worst_ratio);
   CHECK(worst_ratio < 1.0);
 }
+
+TEST_CASE("thesis explicit, Koiter corner rule: on an edge it follows the two-plane rate form",
+          "[mohr_coulomb_explicit]") {
+  // On the compression edge under a strain rate that loads both planes unequally (the lateral
+  // strains differ), Koiter's rule keeps the stress on the edge with unequal multipliers; the
+  // Chen-Mizuno substitution's radial flow cannot (docs/verification.md). The Koiter corner rule
+  // must reproduce the two-plane rate (mohr_coulomb_rates, an independent evaluation on the
+  // principal planes) to first order in the increment; the thesis rule differs at order one.
+  const MohrCoulombParameters p = parameters(true);
+  const MaterialState state = on_surface(p, 0.01, -150e3, M_PI / 3.0);
+  const Vector6 rate = in_frame(0.6, 0.1, -1.0);
+  const unsigned edge = mohr_coulomb_loading_set(p, state, rate);
+  REQUIRE(edge == 0b101u);
+  Vector6 stress_rate;
+  double internal_rate[kMaxInternal] = {0, 0, 0, 0};
+  mohr_coulomb_rates(p, state, rate, edge, stress_rate, internal_rate);
+  ExplicitSchemeOptions koiter;
+  koiter.corner_rule = CornerRule::koiter;
+  const ExplicitSchemeOptions thesis;
+  double errors[2], internal_errors[2];
+  const double sizes[2] = {1e-5, 1e-6};
+  MaterialState after;
+  for (int k = 0; k < 2; ++k) {
+    const UpdateReport report = thesis_explicit_update(p, koiter, state, sizes[k] * rate, after);
+    CHECK(report.region == Region::edge);
+    errors[k] =
+        ((after.stress - state.stress) / sizes[k] - stress_rate).norm() / stress_rate.norm();
+    internal_errors[k] =
+        std::abs((after.internal[0] - state.internal[0]) / sizes[k] - internal_rate[0]) /
+        internal_rate[0];
+    // Still on the edge: the two larger principal stresses stay together.
+    const Vector3 principal = spectral_decomposition_accurate(after.stress).values;
+    CHECK(principal(0) - principal(1) < 1e-6 * std::abs(principal(2)));
+  }
+  INFO("Koiter rule: stress-rate errors " << errors[0] << " " << errors[1] << ", eps_p_eq "
+                                          << internal_errors[0] << " " << internal_errors[1]);
+  CHECK(errors[1] < 1e-3);
+  CHECK(internal_errors[1] < 1e-3);
+  CHECK(errors[0] / errors[1] > 5.0);
+  thesis_explicit_update(p, thesis, state, sizes[1] * rate, after);
+  const double thesis_error =
+      ((after.stress - state.stress) / sizes[1] - stress_rate).norm() / stress_rate.norm();
+  INFO("Chen-Mizuno rule: stress-rate error " << thesis_error);
+  CHECK(thesis_error > 1e-2);
+}

@@ -51,6 +51,10 @@ std::vector<ModelCase> work_cases(const std::string& path, const StudyOptions& o
     cases.push_back({std::string("mohr-coulomb-softening/") + scheme, "mohr-coulomb-softening",
                      scheme, kMohrCoulombSoftening});
   }
+  // The thesis scheme with Koiter's rule at the edges instead of the Chen-Mizuno substitution:
+  // beside the scheme as written it shows what the corner rule alone costs in accuracy.
+  cases.push_back({"mohr-coulomb-softening/thesis-explicit koiter", "mohr-coulomb-softening",
+                   "thesis-explicit", kMohrCoulombSoftening, "corner_rule = \"koiter\"\n"});
   // The substepping tolerance sweep, on the strain-controlled path where nothing but the scheme
   // makes an error (with softening the shear stage follows the compression edge).
   if (path == "strain-path") {
@@ -185,6 +189,8 @@ void judge_order(WorkSeries& series, double tolerance) {
           "error-controlled, but under mixed control the driver's linear strain within a step "
           "limits any exact integrator to order 2, down to 10 x tolerance";
     }
+  } else if (scheme == "thesis-explicit" && series.label.find("koiter") != std::string::npos) {
+    series.theory = "forward Euler with Koiter's rule at the edges: order 1";
   } else if (scheme == "thesis-explicit") {
     series.theory =
         "forward Euler: order 1 (as written it does not converge along an edge off the meridian: "
@@ -248,8 +254,13 @@ std::vector<WorkSeries> run_work_precision(const StudyOptions& options) {
       }
       const auto& [reference, self] = references[which.model];
       series.reference_self_error = self;
-      // Points within a decade of the reference's own error are round-off, not the scheme's.
-      series.floor = std::max(10.0 * self, 1e-13);
+      // Points within a decade of the reference's own error are round-off, not the scheme's;
+      // under mixed control so are those within a decade of the driver's stress-control
+      // tolerance (an exact scheme there scatters up to it: 1e-13 to 7e-11 on the perfectly
+      // plastic triaxial path, which fitted as an order of -1.6).
+      const double control_floor =
+          path == std::string("strain-path") ? 0.0 : 10.0 * StepperSettings{}.residual_tolerance;
+      series.floor = std::max({10.0 * self, control_floor, 1e-13});
       bool over_budget = false;
       for (int steps : counts) {
         if (over_budget) {
