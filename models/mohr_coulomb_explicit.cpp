@@ -70,9 +70,16 @@
 //     straddling substeps make the state chatter across the edge with a biased error per
 //     crossing (measured: errors flat at 3e-3 for tolerances 1e-3 to 1e-6 on a softening path
 //     along the compression meridian, now about 0.6 x tolerance);
+//   * a side plane within 10 surface tolerances of the main plane counts as reached, so a state
+//     that hovers just off an edge is integrated on the edge and corrected onto it (see the
+//     loop);
 //   * after every accepted substep the drift is removed (mohr_coulomb_correct_drift).
-//   * at most kMaximumSubsteps substeps (accepted or rejected): then converged = false and the
-//     state reached so far is returned (finite, never NaN).
+//   * at most kMaximumSubsteps = 1e5 substeps (accepted or rejected, about 0.4 s): then
+//     converged = false and the state reached so far is returned (finite, never NaN). The
+//     count an increment needs grows as 1/sqrt(tolerance) and with the increment measured in
+//     yield strains of its own state: 1000 random increments of up to 10 yield strains at
+//     100 kPa (more near the apex) at tolerance 1e-8 take a median of 4.7e3 substeps, 1.4e4 at
+//     the 90th percentile and at most 2.3e4.
 #include "models/mohr_coulomb_explicit.hpp"
 
 #include <algorithm>
@@ -84,9 +91,10 @@ namespace shearband {
 
 namespace {
 
-constexpr int kMaximumSubsteps = 20000;
+constexpr int kMaximumSubsteps = 100000;
 constexpr double kMinimumSubstep = 1e-12;
 constexpr double kYieldTolerance = 1e-12;  // relative, for the intersection search
+constexpr double kEdgeMargin = 10.0;       // surface tolerances within which an edge is reached
 
 double stress_scale(const Vector6& a, const Vector6& b, const MohrCoulombStrength& strength) {
   return a.norm() + b.norm() + strength.cohesion * std::cos(strength.friction) + 1e-300;
@@ -152,6 +160,33 @@ double lode_from_principal(const Vector6& stress, double fallback) {
   if (!(spread > 0.0)) return fallback;
   const double mu = (2.0 * principal(1) - principal(0) - principal(2)) / spread;
   return M_PI / 6.0 + std::atan(std::clamp(mu, -1.0, 1.0) / std::sqrt(3.0));
+}
+
+// Whether and where a straight stress path from `start` to `end` first reaches an edge: the
+// principal stresses of `start` are sorted, and the path crosses the compression edge
+// (sigma_1 = sigma_2) or the extension edge (sigma_2 = sigma_3) where the corresponding
+// difference of the diagonal of `end`, read in the principal frame of `start`, changes sign. To
+// first order in the path that is where the sorted values meet; sorting the values of `end`
+// would hide it (past the edge the main plane F(sigma_1, sigma_3) is another physical plane).
+struct EdgeCrossing {
+  double fraction = 1.0;   // of the path, 1 when no edge is crossed
+  unsigned edge = 0b001u;  // the rate form's set of the edge crossed first
+};
+EdgeCrossing edge_crossing(const Vector6& start, const Vector6& end) {
+  const Spectral spectral = spectral_decomposition_accurate(start);
+  const Matrix3 in_frame =
+      spectral.vectors.transpose() * tensor_from_mandel(end) * spectral.vectors;
+  EdgeCrossing crossing;
+  constexpr unsigned kEdges[2] = {0b101u, 0b011u};  // compression, extension
+  for (int a = 0; a < 2; ++a) {
+    const double before = spectral.values(a) - spectral.values(a + 1);
+    const double after = in_frame(a, a) - in_frame(a + 1, a + 1);
+    if (after < 0.0 && before >= 0.0) {
+      const double fraction = before / (before - after);
+      if (fraction < crossing.fraction) crossing = {fraction, kEdges[a]};
+    }
+  }
+  return crossing;
 }
 
 Vector6 elastic_increment_of(const MohrCoulombParameters& parameters, const Vector6& strain) {
@@ -241,11 +276,7 @@ bool koiter_plastic_step(const MohrCoulombParameters& parameters,
     ExplicitSchemeOptions faces_only = options;
     faces_only.corner_tolerance = 0.0;
     thesis_plastic_step(parameters, faces_only, strength, face_stress, face_plastic_strain, strain);
-    const Matrix3 frame = spectral_decomposition_accurate(stress).vectors;
-    const Matrix3 end = frame.transpose() * tensor_from_mandel(face_stress) * frame;
-    const unsigned crossed = end(0, 0) < end(1, 1) ? 0b101u  // compression edge, sigma_1 = sigma_2
-                             : end(1, 1) < end(2, 2) ? 0b011u  // extension edge, sigma_2 = sigma_3
-                                                     : 0b001u;
+    const unsigned crossed = edge_crossing(stress, face_stress).edge;
     double margins[kMohrCoulombSurfaces];
     const bool both_load =
         crossed != 0b001u &&
@@ -334,6 +365,15 @@ UpdateReport substepping_update(const MohrCoulombParameters& parameters,
   // Surface tolerance of the drift correction and of the edge detection: the error tolerance,
   // not tighter than the rate form's own.
   const double surface_tolerance = std::max(tolerance, kMohrCoulombActiveTolerance);
+  // Edge membership: a side plane counts as reached within kEdgeMargin surface tolerances of
+  // the main plane (Koiter's multipliers still decide whether it loads). Near an edge the
+  // principal directions of the pair that is about to meet swing with every shear increment,
+  // so the single-plane rate changes at first order over a substep and the error control cut
+  // the substeps to nothing while the state hovered a few tolerances off the edge (with only
+  // the main plane drift-corrected): 29 % of 10^4 random increments ran out of substeps, some
+  // after millions. Such a state is now integrated on the edge, and the drift correction puts
+  // it back on the edge.
+  const double edge_tolerance = kEdgeMargin * surface_tolerance;
   mohr_coulomb_correct_drift(parameters, state, surface_tolerance);
 
   double time = 0.0, step = 1.0;
@@ -350,13 +390,13 @@ UpdateReport substepping_update(const MohrCoulombParameters& parameters,
     double first_internal[kMaxInternal] = {0, 0, 0, 0},
            second_internal[kMaxInternal] = {0, 0, 0, 0};
     const unsigned first_set =
-        mohr_coulomb_loading_set_on_surface(parameters, state, increment, surface_tolerance);
+        mohr_coulomb_loading_set_on_surface(parameters, state, increment, edge_tolerance);
     mohr_coulomb_rates(parameters, state, increment, first_set, first_stress, first_internal);
     MaterialState predicted = state;
     predicted.stress += first_stress;
     predicted.internal[0] += first_internal[0];
     const unsigned second_set =
-        mohr_coulomb_loading_set_on_surface(parameters, predicted, increment, surface_tolerance);
+        mohr_coulomb_loading_set_on_surface(parameters, predicted, increment, edge_tolerance);
     mohr_coulomb_rates(parameters, predicted, increment, second_set, second_stress,
                        second_internal);
     MaterialState next = state;
@@ -390,7 +430,7 @@ UpdateReport substepping_update(const MohrCoulombParameters& parameters,
       // Already at the smallest substep: the tolerance cannot be met.
       report.converged = false;
     }
-    mohr_coulomb_correct_drift(parameters, next, surface_tolerance);
+    mohr_coulomb_correct_drift(parameters, next, surface_tolerance, edge_tolerance);
     state = next;
     last_active = first_set | second_set;
     time += step;

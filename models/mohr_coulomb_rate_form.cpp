@@ -443,12 +443,17 @@ Matrix6 mohr_coulomb_continuum_tangent(const MohrCoulombParameters& parameters,
 // put on the apex. If a consistent correction does not reduce the largest surface value, a
 // normal projection onto the main plane is taken instead.
 bool mohr_coulomb_correct_drift(const MohrCoulombParameters& parameters, MaterialState& state,
-                                double tolerance) {
+                                double tolerance, double edge_tolerance) {
   const Matrix6 stiffness = elastic_stiffness(parameters.elastic);
+  const double membership = std::max(tolerance, edge_tolerance);
   for (int iteration = 0; iteration < 10; ++iteration) {
-    const Local local = local_state(parameters, state, Vector6::Zero(), false, tolerance);
+    const Local local = local_state(parameters, state, Vector6::Zero(), false, membership);
     const double drift = local.surface[0];
-    if (std::abs(drift) <= tolerance * local.scale) return true;
+    double largest = std::abs(drift);  // over the planes corrected together
+    for (int i = 1; i < kMohrCoulombSurfaces; ++i) {
+      if (local.reached & (1u << i)) largest = std::max(largest, std::abs(local.surface[i]));
+    }
+    if (largest <= tolerance * local.scale) return true;
     if (local.reached == kApex) {
       state.stress = local.strength.cohesion / std::tan(local.strength.friction) * identity6();
       continue;
@@ -483,7 +488,11 @@ bool mohr_coulomb_correct_drift(const MohrCoulombParameters& parameters, Materia
       corrected.internal[0] = std::max(corrected.internal[0], 0.0);
       double after[kMohrCoulombSurfaces];
       mohr_coulomb_surface_values(parameters, corrected, after);
-      improved = std::abs(after[0]) < std::abs(drift);
+      double largest_after = std::abs(after[0]);
+      for (int r = 0; r < solution.count; ++r) {
+        largest_after = std::max(largest_after, std::abs(after[solution.index[r]]));
+      }
+      improved = largest_after < largest;
     }
     if (!improved) {
       corrected = state;

@@ -42,9 +42,10 @@ unsigned mohr_coulomb_loading_set_on_surface(const MohrCoulombParameters& parame
 // Moves a drifted state back to the surface (|F_0| <= tolerance * stress scale) by consistent
 // corrections along the flow of the planes within tolerance of the main plane (Sloan, Abbo & Sheng
 // 2001), or a normal projection when those do not reduce the drift. Returns false if 10 corrections
-// did not do it.
+// did not do it. Side planes within max(tolerance, edge_tolerance) of the main plane are corrected
+// with it, to zero within tolerance: a state integrated on an edge is put back on the edge.
 bool mohr_coulomb_correct_drift(const MohrCoulombParameters& parameters, MaterialState& state,
-                                double tolerance);
+                                double tolerance, double edge_tolerance = 0.0);
 Matrix6 mohr_coulomb_rate_tangent(const MohrCoulombParameters& parameters,
                                   const MaterialState& state, const Vector6& strain_rate,
                                   unsigned active);

@@ -7,6 +7,7 @@
 // converged = false with a finite state.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "models/mohr_coulomb_explicit.hpp"
 #include "models/mohr_coulomb_rate_form.hpp"
@@ -420,4 +421,44 @@ TEST_CASE("thesis explicit, Koiter corner rule: on an edge it follows the two-pl
       ((after.stress - state.stress) / sizes[1] - stress_rate).norm() / stress_rate.norm();
   INFO("Chen-Mizuno rule: stress-rate error " << thesis_error);
   CHECK(thesis_error > 1e-2);
+}
+
+TEST_CASE("substepping: random large increments converge, also along edges",
+          "[mohr_coulomb_explicit]") {
+  // The hard case of the verification suite in small (verification/studies/hard_cases.cpp):
+  // states on or inside the softening surface at 1-300 kPa, increments of up to 10 yield
+  // strains (of the 100 kPa compression state) in random directions. While a state could hover
+  // a few tolerances off an edge, 29 % of such increments ran out of substeps at the default
+  // tolerance; now every one converges, with at most about 2.3e4 substeps (1000 samples).
+  const MohrCoulombParameters p = parameters(true);
+  const ExplicitSchemeOptions options;  // tolerance 1e-8
+  const MaterialState reference_state = on_surface(p, 0.0, -300e3, M_PI / 3.0);
+  const double yield_strain = deviator(reference_state.stress).norm() / (2.0 * p.elastic.shear);
+  std::mt19937_64 generator(20261214);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int unconverged = 0, most = 0;
+  double worst_violation = 0.0;
+  for (int sample = 0; sample < 100; ++sample) {
+    const double pressure = 1e3 + 299e3 * uniform(generator);
+    const double plastic_strain = 0.05 * uniform(generator);
+    MaterialState state =
+        on_surface(p, plastic_strain, -3.0 * pressure, M_PI / 3.0 * uniform(generator));
+    const double inside = uniform(generator) < 0.3 ? 1.0 : uniform(generator);
+    state.stress = -pressure * identity6() + inside * deviator(state.stress);
+    Vector6 increment;
+    for (int k = 0; k < 6; ++k) increment(k) = normal(generator);
+    increment *= 10.0 * yield_strain * uniform(generator) / increment.norm();
+    MaterialState after;
+    const UpdateReport report = substepping_update(p, options, state, increment, after);
+    if (!report.converged) ++unconverged;
+    most = std::max(most, report.iterations);
+    const MohrCoulombStrength strength = strength_at(p, after.internal[0]);
+    worst_violation = std::max(
+        worst_violation, mohr_coulomb_yield(after.stress, strength) / surface_scale(after, p));
+  }
+  INFO("most substeps " << most << ", worst surface value " << worst_violation);
+  CHECK(unconverged == 0);
+  CHECK(most < 50000);
+  CHECK(worst_violation < 1e-7);
 }
