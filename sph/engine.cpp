@@ -514,6 +514,8 @@ void Engine<D>::rates(const Fields& fields) {
     const double threshold = settings_.surface_threshold;
     const bool magnitude = settings_.magnitude_correction;
     confining_factor_.assign(soil, 0.0);
+    reading_factor_.assign(soil, 1.0);
+    if (detector) mark_surface_zone(threshold);
     for (std::size_t i = 0; i < soil; ++i) {
       // The same gradient as the momentum equation, so that the confining term and the
       // isotropic part -sigma_c I of the stress cancel exactly inside the specimen.
@@ -524,11 +526,12 @@ void Engine<D>::rates(const Fields& fields) {
       Vec term = (2.0 * pressure / fields.density[i]) * sum;
       const double length = term.norm();
       if (confining_reference_[i] < 0.0) confining_reference_[i] = length;
-      if (detector && shepard_[i] > threshold) continue;
       double factor = 1.0;
       if (magnitude && confining_reference_[i] > 0.05 * scale && length > 0.0) {
         factor = confining_reference_[i] / length;
       }
+      reading_factor_[i] = factor;
+      if (detector && surface_zone_[i] == 0) continue;
       confining_factor_[i] = factor;
       acceleration_[i] += factor * term;
     }
@@ -536,15 +539,18 @@ void Engine<D>::rates(const Fields& fields) {
     // soil particle and the wall, so the wall's reaction includes it. It cancels the isotropic
     // part -sigma_c I of the stress pair force exactly, and the wall then measures the stress
     // in excess of the confinement: on a platen, the deviator q times the area, as the ram of a
-    // triaxial cell does, whatever the platen's overhang.
+    // triaxial cell does, whatever the platen's overhang. Where the free-surface detector left
+    // the term off (a particle on the platen face, whose support the platen completes, so that
+    // its term is zero), the wall-pair share is still subtracted from the reading: the reaction
+    // is then the total force less the confining pressure on the contact, the cell-pressure
+    // correction of a ram reading.
     const auto& wall_pairs = search_.wall_pairs();
     const std::size_t offset = search_.soil_pairs().size();
     for (std::size_t p = 0; p < wall_pairs.size(); ++p) {
       const int a = wall_pairs[p][0], b = wall_pairs[p][1];
-      if (confining_factor_[a] == 0.0) continue;
       const Vec& grad = pair_gradient_[offset + p];
       const Vec direction = mode == 0 ? grad : Vec(correction_[a] * grad);
-      const Vec force = confining_factor_[a] * 2.0 * pressure / fields.density[a] *
+      const Vec force = reading_factor_[a] * 2.0 * pressure / fields.density[a] *
                         (particles_.mass[b] / fields.density[b]) * direction;
       walls_[particles_.wall[b]].reaction -= particles_.mass[a] * force;
     }
@@ -558,6 +564,31 @@ void Engine<D>::rates(const Fields& fields) {
     for (std::size_t i = 0; i < soil; ++i) acceleration_[i][1] -= settings_.gravity;
   }
   for (std::size_t i : held_) acceleration_[i].setZero();  // prescribed velocities
+}
+
+template <int D>
+void Engine<D>::mark_surface_zone(double threshold) {
+  // Eq 4.10 finds the particles on the free surface; the term of Eq 4.8 is kept on them and on
+  // every particle within their kernel support ("on or close to the boundary", thesis §4.3.4).
+  // A uniform stress -sigma_c I is in equilibrium only if each particle receives the share of
+  // the confining force that its truncated stress sum leaves unbalanced, and that share is
+  // spread over the kernel-thick layer under the surface: on a square lattice with h = 1.2 dx
+  // and the conservative gradient it is +1.44, -0.38, -0.056, -0.002 (times sigma_c dx^(D-1))
+  // on the first four layers, summing to the traction. Keeping only the first layer gives it
+  // 1.44 times the traction (the disc's mean stress 40 % high); with the support band every
+  // share but the fourth layer's (0.2 %) is kept.
+  const std::size_t soil = particles_.soil_count;
+  surface_zone_.assign(soil, 0);
+  for (std::size_t i = 0; i < soil; ++i) {
+    if (shepard_[i] <= threshold) surface_zone_[i] = 2;
+  }
+  const auto& pairs = search_.soil_pairs();
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    if (pair_value_[p] <= 0.0) continue;
+    const int i = pairs[p][0], j = pairs[p][1];
+    if (surface_zone_[i] == 2 && surface_zone_[j] == 0) surface_zone_[j] = 1;
+    if (surface_zone_[j] == 2 && surface_zone_[i] == 0) surface_zone_[i] = 1;
+  }
 }
 
 template <int D>

@@ -139,6 +139,9 @@ class Engine {
   // evaluation; f_i is computed only when the confinement is on.
   const std::vector<Mat>& velocity_gradient() const { return gradient_; }
   const std::vector<double>& shepard() const { return shepard_; }
+  // The factor l^0 / l^n (Eq 4.13) the confining term was applied with at the last rate
+  // evaluation, per soil particle; 0 where the term was off (the free-surface detector).
+  const std::vector<double>& confining_factor() const { return confining_factor_; }
   // Evaluates the rates at the current state without advancing (tests, diagnostics).
   void evaluate_rates();
   const std::vector<Vec>& acceleration() const { return acceleration_; }
@@ -218,6 +221,11 @@ class Engine {
   std::vector<double> shepard_;
   std::vector<double> confining_reference_;  // |l^0| of Eq 4.14
   std::vector<double> confining_factor_;     // l^0 / l^n of Eq 4.13, 0 where the term is off
+  std::vector<double> reading_factor_;       // l^0 / l^n of Eq 4.13 everywhere (wall readings)
+  // With the free-surface detector: 2 on a surface particle (Eq 4.10), 1 within the kernel
+  // support of one, 0 elsewhere (no confining term).
+  std::vector<unsigned char> surface_zone_;
+  void mark_surface_zone(double threshold);
   // Integrator storage.
   std::vector<MaterialState> state_scratch_;
   std::vector<Vector6> increment_scratch_;

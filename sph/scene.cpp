@@ -491,7 +491,8 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   if (loading_test) {
     history << "time,axial_strain,deviatoric_stress,mean_stress,volumetric_strain,"
                "kinetic_energy_ratio,axial_stress,lateral_stress,cap_velocity,centre_p,centre_q,"
-               "centre_lode,boundary_p,boundary_q,boundary_lode\n";
+               "centre_lode,boundary_p,boundary_q,boundary_lode,contact_deviatoric_stress,"
+               "lateral_mean_stress\n";
   } else {
     history << "time,mean_stress,in_plane_mean_stress,kinetic_energy,kinetic_energy_ratio\n";
   }
@@ -507,12 +508,13 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
   std::vector<std::pair<double, std::string>> frames;
   auto record = [&](bool final_row) {
     const auto& particles = engine.particles();
-    double volume = 0.0, pressure = 0.0, plane = 0.0, out_of_plane = 0.0;
+    double volume = 0.0, pressure = 0.0, plane = 0.0, out_of_plane = 0.0, lateral = 0.0;
     for (std::size_t i = 0; i < soil; ++i) {
       const double v = particles.mass[i] / particles.density[i];
       const Vector6& s = particles.state[i].stress;
       volume += v;
       out_of_plane += v * s(2);
+      lateral -= v * (D == 2 ? s(0) : 0.5 * (s(0) + s(2)));
       pressure += v * (-(s(0) + s(1) + s(2)) / 3.0);
       plane += v * (D == 2 ? -(s(0) + s(1)) / 2.0 : -(s(0) + s(1) + s(2)) / 3.0);
     }
@@ -532,6 +534,19 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
       // The reaction holds the confining term's pair forces with the platen (engine.hpp), so it
       // is the deviator force, as a triaxial cell's ram measures it.
       const double deviatoric = reaction / area;
+      // The same reaction over the platens' contact area: the volume of soil within one spacing
+      // of a platen divided by the spacing (the lattice's width or cross-section at the start;
+      // with a fixed, no-slip cap the contact keeps it while the specimen bulges between).
+      double contact = 0.0;
+      const double dx = spec.physics.spacing;
+      for (std::size_t i = 0; i < soil; ++i) {
+        const double y = particles.position[i][1];
+        if (y - walls[setup.bottom].plane < dx || walls[setup.top].plane - y < dx) {
+          contact += particles.mass[i] / particles.density[i];
+        }
+      }
+      contact /= 2.0 * dx;
+      const double contact_deviatoric = contact > 0.0 ? reaction / contact : 0.0;
       const double axial_stress = deviatoric + spec.confining_stress;
       const double volumetric = 1.0 - volume / initial_volume;
       if (deviatoric > peak) {
@@ -553,7 +568,8 @@ nlohmann::json run(const SceneSpec& spec, const Model& model, const RunOptions& 
               << volumetric << ',' << ratio << ',' << axial_stress << ',' << spec.confining_stress
               << ',' << walls[setup.top].velocity[0] << ',' << centre.p << ',' << centre.q << ','
               << centre.lode * degrees << ',' << global.p << ',' << global.q << ','
-              << global.lode * degrees << '\n';
+              << global.lode * degrees << ',' << contact_deviatoric << ',' << lateral / volume
+              << '\n';
     } else {
       history << engine.time() << ',' << pressure << ',' << plane << ',' << kinetic << ',' << ratio
               << '\n';

@@ -184,3 +184,55 @@ TEST_CASE("surface index of Eq 4.11 separates surface from interior particles (E
     }
   }
 }
+
+TEST_CASE("free-surface detector keeps the confining term where a uniform stress needs it") {
+  // A uniform stress -sigma_c I on a square lattice with free edges (h = 1.2 dx, conservative
+  // corrected gradient). Its stress sum leaves on each particle the force that the confinement
+  // must supply; on a flat edge these shares, in units of sigma_c dx, are +1.44, -0.38, -0.056
+  // and -0.002 on the first four layers and must add up to the traction sigma_c per unit length
+  // of edge (the closed-form equilibrium of a confined body). Eq 4.10 marks only the first
+  // layer, so the term of Eq 4.8 is kept on it and within its kernel support (layers 1-3).
+  const LinearElastic model(ElasticConstants::from_young_poisson(20e6, 0.3));
+  const double dx = 0.002, sigma = 1e4, rho = 1000.0;
+  const int n = 16;
+  Particles<2> particles;
+  for (int row = 0; row < n; ++row) {
+    for (int column = 0; column < n; ++column) {
+      particles.add(Eigen::Vector2d((column + 0.5) * dx, (row + 0.5) * dx), rho * dx * dx, rho,
+                    Vector6(-sigma * identity6()), -1);
+    }
+  }
+  PhysicsSettings settings = basic_settings(dx);
+  settings.kernel_correction = true;
+  settings.momentum_correction = MomentumCorrection::conservative;
+  const double unit = sigma / (rho * dx);  // sigma_c dx over the particle mass rho dx^2
+  // Without confinement the acceleration is minus the share the confinement has to supply.
+  Engine<2> bare(settings, model, particles, {});
+  bare.evaluate_rates();
+  double traction = 0.0;
+  const int row = n / 2;
+  for (int column = 0; column < n / 2; ++column) {
+    traction -= bare.acceleration()[row * n + column][0] / unit;
+  }
+  CHECK(traction == Approx(1.0).margin(1e-6));
+  CHECK(-bare.acceleration()[row * n][0] / unit == Approx(1.44).margin(0.01));
+  CHECK(-bare.acceleration()[row * n + 1][0] / unit == Approx(-0.38).margin(0.01));
+
+  settings.confinement = true;
+  settings.confining_pressure = sigma;
+  settings.surface_detector = true;
+  Engine<2> engine(settings, model, particles, {});
+  engine.evaluate_rates();
+  double worst = 0.0;
+  int confined = 0;
+  for (int i = 0; i < n * n; ++i) {
+    worst = std::max(worst, engine.acceleration()[i].norm() / unit);
+    const int column = i % n, r = i / n;
+    const int layer = std::min({column, r, n - 1 - column, n - 1 - r});
+    const bool on = engine.confining_factor()[i] != 0.0;
+    confined += on;
+    CHECK(on == (layer < 3));
+  }
+  CHECK(confined == n * n - (n - 6) * (n - 6));
+  CHECK(worst < 0.003);  // the fourth layer's share, left off (0.0025 near the corners)
+}
