@@ -63,7 +63,7 @@ struct PhysicsSettings {
   // Confining-stress boundary (Eq 4.8): a compression-positive pressure on every particle.
   bool confinement = false;
   double confining_pressure = 0.0;
-  bool surface_detector = false;     // Eq 4.10: apply the term only where f_i <= threshold
+  bool surface_detector = false;     // Eqs 4.10-4.11: the term on the surface layer only
   double surface_threshold = 0.0;    // 0: the thesis value, 0.55 in 2D and 0.70 in 3D
   bool magnitude_correction = true;  // Eq 4.13
 };

@@ -60,7 +60,7 @@ PhysicsSettings read_sph_physics(ConfigSection& sph, double density, int dimensi
                            ? Integrator::rk4
                            : Integrator::leap_frog;
   physics.beta_max = sph.number_or("beta_max", 1.5, Range::closed(1.0, 2.0));
-  physics.surface_detector = sph.boolean_or("surface_detector", false);
+  physics.surface_detector = sph.boolean_or("surface_detector", true);
   physics.surface_threshold =
       sph.number_or("surface_threshold", dimension == 2 ? 0.55 : 0.70, Range::open(0.0, 1.0));
   physics.magnitude_correction = sph.boolean_or("magnitude_correction", true);

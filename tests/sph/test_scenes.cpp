@@ -151,6 +151,7 @@ TEST_CASE("bad scene files are input errors") {
 }
 
 TEST_CASE("Mohr-Coulomb biaxial peak matches the closed-form plane-strain strength") {
+  // With the default free-surface detector (Eqs 4.10-4.11).
   // Thesis §4.4.1, Table 4.1 (nu = 0.3 assumed): with psi = 0 the out-of-plane stress stays
   // intermediate, so the peak q = sigma_1 - sigma_3 is the Mohr-Coulomb strength at
   // sigma_3 = confining stress: q = (2 sigma_3 sin phi + 2 c cos phi) / (1 - sin phi).
@@ -268,4 +269,114 @@ TEST_CASE("Mohr-Coulomb triaxial peak matches the closed-form triaxial strength"
   const double strength =
       sph::mohr_coulomb_deviatoric_strength(50.0e3, 8.5e3, 30.5 * 3.14159265358979323846 / 180.0);
   CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(strength).epsilon(0.03));
+}
+
+namespace {
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+  return text;
+}
+}  // namespace
+
+TEST_CASE("confining boundary with the free-surface detector holds the confinement in 2D and 3D") {
+  // Eq 4.8 restricted by Eqs 4.10-4.11 to the surface particles and their kernel support (the
+  // share of the confining force a uniform stress needs lies in that layer, sph/engine.cpp):
+  // the disc and the ball loaded from zero stress settle at the confining mean stress, as with
+  // the term on every particle (thesis §4.3.3: "the same ... 10 kPa across the specimen").
+  const std::string disc = replaced(kDisc, "surface_detector = false", "surface_detector = true");
+  const nlohmann::json plane = run(disc, "disc_detector");
+  INFO("2D: " << plane.dump());
+  CHECK(plane["mean_stress_error"].get<double>() < 0.01);
+  CHECK(plane["final_kinetic_energy_ratio"].get<double>() < 1e-3);
+  std::string ball =
+      replaced(disc, "type = \"confined-disc\"", "type = \"confined-disc\"\ndimension = 3");
+  ball = replaced(ball, "spacing = 0.002", "spacing = 0.004");
+  ball = replaced(ball, "duration = 0.004", "duration = 0.006");
+  const nlohmann::json solid = run(ball, "sphere_detector");
+  INFO("3D: " << solid.dump());
+  CHECK(solid["mean_stress_error"].get<double>() < 0.01);
+}
+
+TEST_CASE("triaxial cylinder with the free-surface detector stays at the confining stress") {
+  // The cylinder starts at -sigma_c I between fixed platens and is barely loaded (axial strain
+  // 2e-5, q = E eps_a = 0.33 kPa): with the term on the curved surface layer only, the mean
+  // stress stays sigma_c + q / 3 and the platen reads q.
+  std::string text = replaced(kTriaxial, "courant = 0.2", "courant = 0.2\nsurface_detector = true");
+  text = replaced(text, "cap = \"free\"", "cap = \"fixed\"\nramp_fraction = 0.5");
+  text = replaced(text, "axial_strain = 0.004", "axial_strain = 0.00002");
+  text = replaced(text, "axial_velocity = 0.05", "axial_velocity = 0.0002");
+  const nlohmann::json summary = run(text, "triaxial_rest_detector");
+  INFO(summary.dump());
+  std::ifstream history(output_folder("triaxial_rest_detector") + "/history.csv");
+  std::string header, line, last;
+  std::getline(history, header);
+  while (std::getline(history, line)) last = line;
+  auto column = [&](const std::string& name) {
+    int index = 0;
+    for (std::size_t at = 0; at < header.find(name); ++at) index += header[at] == ',';
+    std::size_t start = 0;
+    for (int k = 0; k < index; ++k) start = last.find(',', start) + 1;
+    return std::stod(last.substr(start));
+  };
+  const double q = column("deviatoric_stress");
+  CHECK(column("mean_stress") == Approx(50.0e3 + q / 3.0).epsilon(0.01));
+  CHECK(std::abs(q) < 0.02 * 50.0e3);
+}
+
+TEST_CASE(
+    "biaxial and triaxial peaks with the confining term on every particle match the closed forms") {
+  // As the peak tests above (thesis §4.4.1-4.4.2, Table 4.1, nu = 0.3 assumed), which run with
+  // the default free-surface detector, here with surface_detector = false (Eq 4.8 on every
+  // particle, §4.3.3): biaxial at 50 and 100 kPa within 2 % of the plane-strain strength,
+  // triaxial at 50 kPa within 3 % of the triaxial one.
+  const double phi = 30.5 * 3.14159265358979323846 / 180.0;
+  const std::string biaxial = R"(
+[scene]
+type = "biaxial"
+[material]
+model = "mohr-coulomb"
+nu = 0.3
+cohesion = 8.5e3
+friction_angle = 30.5
+dilation_angle = 0.0
+density = 1530.0
+[sph]
+spacing = 0.005
+courant = 0.2
+surface_detector = false
+[geometry]
+width = 0.05
+height = 0.1
+[loading]
+cap = "fixed"
+axial_strain = 0.02
+axial_velocity = 0.05
+[output]
+frames = 0
+plots = false
+)";
+  for (const double confining : {50.0e3, 100.0e3}) {
+    const double young = 2.0 * (confining < 75.0e3 ? 6401.0e3 : 8514.0e3) * 1.3;
+    std::string text = replaced(biaxial, "nu = 0.3", "nu = 0.3\nE = " + std::to_string(young));
+    text = replaced(text, "cap = \"fixed\"",
+                    "cap = \"fixed\"\nconfining_stress = " + std::to_string(confining));
+    const nlohmann::json summary = run(text, "biaxial_mc_everywhere");
+    INFO(summary.dump());
+    const double strength = sph::mohr_coulomb_deviatoric_strength(confining, 8.5e3, phi);
+    CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(strength).epsilon(0.02));
+  }
+  std::string text =
+      replaced(kTriaxial, "courant = 0.2", "courant = 0.2\nsurface_detector = false");
+  text = replaced(
+      text, "model = \"linear-elastic\"",
+      "model = \"mohr-coulomb\"\ncohesion = 8.5e3\nfriction_angle = 30.5\ndilation_angle = 0.0");
+  text = replaced(text, "spacing = 0.006", "spacing = 0.007");
+  text = replaced(text, "cap = \"free\"", "cap = \"fixed\"");
+  text = replaced(text, "axial_strain = 0.004", "axial_strain = 0.014");
+  const nlohmann::json summary = run(text, "triaxial_mc_everywhere");
+  INFO(summary.dump());
+  CHECK(summary["peak_deviatoric_stress"].get<double>() ==
+        Approx(sph::mohr_coulomb_deviatoric_strength(50.0e3, 8.5e3, phi)).epsilon(0.03));
 }
