@@ -99,6 +99,9 @@ Eigen::Matrix<double, D, 1> ghost_velocity(const Wall<D>& wall,
   return velocity;
 }
 
+// The largest factor l^0 / l^n of Eq 4.13 applied with the free-surface detector.
+constexpr double kMaximumMagnitudeFactor = 2.0;
+
 template <int D>
 constexpr double kMinimumMomentDeterminant = D == 2 ? 0.09 : 0.027;  // 0.3^D
 
@@ -529,6 +532,16 @@ void Engine<D>::rates(const Fields& fields) {
       double factor = 1.0;
       if (magnitude && confining_reference_[i] > 0.05 * scale && length > 0.0) {
         factor = confining_reference_[i] / length;
+        // With the detector, Eq 4.13 restores the term of a particle on the free surface (Eq
+        // 4.10) that particle separation has weakened: it acts on surface particles only and
+        // neither weakens a term nor more than doubles it. Measured in the free-cap biaxial
+        // test (dx = 2 mm, docs/validation.md): a particle that was on the surface at the start
+        // and is later covered by the soil had its small term scaled up 8.8 times to a full
+        // surface force, and surface particles at the concave step where a band leaves the side
+        // had theirs scaled down to 0.4-0.6 of what equilibrium needs; both shot particles out.
+        if (detector) {
+          factor = surface_zone_[i] == 2 ? std::clamp(factor, 1.0, kMaximumMagnitudeFactor) : 1.0;
+        }
       }
       reading_factor_[i] = factor;
       if (detector && surface_zone_[i] == 0) continue;
