@@ -65,7 +65,8 @@ struct PhysicsSettings {
   double confining_pressure = 0.0;
   bool surface_detector = false;     // Eqs 4.10-4.11: the term on the surface layer only
   double surface_threshold = 0.0;    // 0: the thesis value, 0.55 in 2D and 0.70 in 3D
-  bool magnitude_correction = true;  // Eq 4.13
+  // Eq 4.13; with the detector on surface particles only, factor limited to [1, 2] (engine.cpp).
+  bool magnitude_correction = true;
 };
 
 // A layer of virtual particles with a prescribed velocity (platen, cap, base, side wall). The
