@@ -301,8 +301,9 @@ TEST_CASE("confining boundary with the free-surface detector holds the confineme
 
 TEST_CASE("triaxial cylinder with the free-surface detector stays at the confining stress") {
   // The cylinder starts at -sigma_c I between fixed platens and is barely loaded (axial strain
-  // 2e-5, q = E eps_a = 0.33 kPa): with the term on the curved surface layer only, the mean
-  // stress stays sigma_c + q / 3 and the platen reads q.
+  // 2e-5, E eps_a = 0.33 kPa; the platen read 0.15 kPa, the specimen not yet in equilibrium):
+  // with the term on the curved surface layer only, the mean stress stays sigma_c + q / 3
+  // (measured -0.27 %) and the platen reads a small q.
   std::string text = replaced(kTriaxial, "courant = 0.2", "courant = 0.2\nsurface_detector = true");
   text = replaced(text, "cap = \"free\"", "cap = \"fixed\"\nramp_fraction = 0.5");
   text = replaced(text, "axial_strain = 0.004", "axial_strain = 0.00002");
