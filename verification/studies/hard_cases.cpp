@@ -183,7 +183,12 @@ HardCaseResult run_random_case(const char* scheme, int count, int compared, doub
                        " random states (p 1-300 kPa, on or inside the surface, eps_p_eq 0-0.05) "
                        "and increments up to 10 yield strains; " +
                        std::to_string(compared) + " compared with the reference";
-  result.error_bound = kIncrementBound;
+  // The softening material's bound: one implicit step of several yield strains also steps over
+  // the softening (eta = 50) and, far outside, can return to another face or an edge than the
+  // exact path ends on. Return mapping against the reference, 1000 states: 7 % above 0.05,
+  // 1.4 % above 0.10, at most 0.22 (the quick suite's 20 comparisons stayed below 0.10 and hid
+  // it); the stability bound of the other softening large-increment case applies.
+  result.error_bound = kHugeBound;
   result.violation_bound = kViolationBound;
   result.samples = count;
   const StepContext context{1.0, 0.0};
@@ -239,7 +244,7 @@ HardCaseResult run_random_case(const char* scheme, int count, int compared, doub
     result.note = "reference failed";
   else if (result.violation > kViolationBound)
     result.note = "outside the surface";
-  else if (!(result.error <= kIncrementBound))
+  else if (!(result.error <= result.error_bound))
     result.note = "error above the bound";
   result.pass = result.note.empty();
   return result;

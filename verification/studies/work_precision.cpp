@@ -261,6 +261,11 @@ std::vector<WorkSeries> run_work_precision(const StudyOptions& options) {
       const double control_floor =
           path == std::string("strain-path") ? 0.0 : 10.0 * StepperSettings{}.residual_tolerance;
       series.floor = std::max({10.0 * self, control_floor, 1e-13});
+      // Substepping's error stops falling at its tolerance; below ten times the tolerance the
+      // step count no longer decides the error, so those points carry no order (the full
+      // suite's simple shear fitted 1.66 across that floor, 2.1 above it).
+      if (which.scheme == "substepping")
+        series.floor = std::max(series.floor, 10.0 * tolerance_of(which));
       bool over_budget = false;
       for (int steps : counts) {
         if (over_budget) {
