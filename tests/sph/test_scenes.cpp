@@ -74,6 +74,49 @@ axial_velocity = 0.05
 frames = 0
 plots = false
 )";
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+  return text;
+}
+
+// Table 4.1 soil (nu = 0.3 assumed, E from G of test 1 or 2), the biaxial specimen at dx = 5 mm,
+// fixed cap, to 2 %: the peak tests with and without the free-surface detector.
+const char* kMohrCoulombBiaxial = R"(
+[scene]
+type = "biaxial"
+[material]
+model = "mohr-coulomb"
+nu = 0.3
+cohesion = 8.5e3
+friction_angle = 30.5
+dilation_angle = 0.0
+density = 1530.0
+[sph]
+spacing = 0.005
+courant = 0.2
+[geometry]
+width = 0.05
+height = 0.1
+[loading]
+cap = "fixed"
+axial_strain = 0.02
+axial_velocity = 0.05
+[output]
+frames = 0
+plots = false
+)";
+
+std::string table41_biaxial(double confining, bool detector) {
+  const double young = 2.0 * (confining < 75.0e3 ? 6401.0e3 : 8514.0e3) * 1.3;
+  std::string text =
+      replaced(kMohrCoulombBiaxial, "nu = 0.3", "nu = 0.3\nE = " + std::to_string(young));
+  text = replaced(text, "cap = \"fixed\"",
+                  "cap = \"fixed\"\nconfining_stress = " + std::to_string(confining));
+  if (!detector) text = replaced(text, "courant = 0.2", "courant = 0.2\nsurface_detector = false");
+  return text;
+}
 }  // namespace
 
 TEST_CASE("confined disc reaches a uniform mean stress equal to the confinement") {
@@ -157,43 +200,10 @@ TEST_CASE("Mohr-Coulomb biaxial peak matches the closed-form plane-strain streng
   // sigma_3 = confining stress: q = (2 sigma_3 sin phi + 2 c cos phi) / (1 - sin phi).
   // 132.8 kPa at 50 kPa and 235.8 kPa at 100 kPa (the thesis' SPH gives about 125 kPa at 50 kPa).
   const double phi = 30.5 * 3.14159265358979323846 / 180.0;
-  struct Case {
-    double confining, young;
-  };
-  for (const Case& test :
-       {Case{50.0e3, 2.0 * 6401.0e3 * 1.3}, Case{100.0e3, 2.0 * 8514.0e3 * 1.3}}) {
-    std::string text = R"(
-[scene]
-type = "biaxial"
-[material]
-model = "mohr-coulomb"
-nu = 0.3
-cohesion = 8.5e3
-friction_angle = 30.5
-dilation_angle = 0.0
-density = 1530.0
-[sph]
-spacing = 0.005
-courant = 0.2
-[geometry]
-width = 0.05
-height = 0.1
-[loading]
-cap = "fixed"
-axial_strain = 0.02
-axial_velocity = 0.05
-[output]
-frames = 0
-plots = false
-)";
-    text += "[material]\n";  // placeholder replaced below
-    text.erase(text.rfind("[material]\n"));
-    text.replace(text.find("nu = 0.3"), 8, "nu = 0.3\nE = " + std::to_string(test.young));
-    text.replace(text.find("cap = \"fixed\""), 13,
-                 "cap = \"fixed\"\nconfining_stress = " + std::to_string(test.confining));
-    const nlohmann::json summary = run(text, "biaxial_mc");
+  for (const double confining : {50.0e3, 100.0e3}) {
+    const nlohmann::json summary = run(table41_biaxial(confining, true), "biaxial_mc");
     INFO(summary.dump());
-    const double strength = sph::mohr_coulomb_deviatoric_strength(test.confining, 8.5e3, phi);
+    const double strength = sph::mohr_coulomb_deviatoric_strength(confining, 8.5e3, phi);
     CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(strength).epsilon(0.02));
     CHECK(summary["max_kinetic_energy_ratio"].get<double>() < 0.02);  // quasi-static
   }
@@ -271,15 +281,6 @@ TEST_CASE("Mohr-Coulomb triaxial peak matches the closed-form triaxial strength"
   CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(strength).epsilon(0.03));
 }
 
-namespace {
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), to);
-  return text;
-}
-}  // namespace
-
 TEST_CASE("confining boundary with the free-surface detector holds the confinement in 2D and 3D") {
   // Eq 4.8 restricted by Eqs 4.10-4.11 to the surface particles and their kernel support (the
   // share of the confining force a uniform stress needs lies in that layer, sph/engine.cpp):
@@ -333,37 +334,8 @@ TEST_CASE(
   // particle, §4.3.3): biaxial at 50 and 100 kPa within 2 % of the plane-strain strength,
   // triaxial at 50 kPa within 3 % of the triaxial one.
   const double phi = 30.5 * 3.14159265358979323846 / 180.0;
-  const std::string biaxial = R"(
-[scene]
-type = "biaxial"
-[material]
-model = "mohr-coulomb"
-nu = 0.3
-cohesion = 8.5e3
-friction_angle = 30.5
-dilation_angle = 0.0
-density = 1530.0
-[sph]
-spacing = 0.005
-courant = 0.2
-surface_detector = false
-[geometry]
-width = 0.05
-height = 0.1
-[loading]
-cap = "fixed"
-axial_strain = 0.02
-axial_velocity = 0.05
-[output]
-frames = 0
-plots = false
-)";
   for (const double confining : {50.0e3, 100.0e3}) {
-    const double young = 2.0 * (confining < 75.0e3 ? 6401.0e3 : 8514.0e3) * 1.3;
-    std::string text = replaced(biaxial, "nu = 0.3", "nu = 0.3\nE = " + std::to_string(young));
-    text = replaced(text, "cap = \"fixed\"",
-                    "cap = \"fixed\"\nconfining_stress = " + std::to_string(confining));
-    const nlohmann::json summary = run(text, "biaxial_mc_everywhere");
+    const nlohmann::json summary = run(table41_biaxial(confining, false), "biaxial_mc_everywhere");
     INFO(summary.dump());
     const double strength = sph::mohr_coulomb_deviatoric_strength(confining, 8.5e3, phi);
     CHECK(summary["peak_deviatoric_stress"].get<double>() == Approx(strength).epsilon(0.02));
