@@ -15,36 +15,12 @@
 #include <vector>
 
 #include "sph/scene.hpp"
+#include "tests/sph/scene_test_support.hpp"
 
 using namespace shearband;
+using namespace shearband::testing;
 
 namespace {
-
-const char* kScene = R"(
-[scene]
-type = "biaxial"
-[material]
-model = "linear-elastic"
-E = 16.64e6
-nu = 0.3
-density = 1530.0
-[sph]
-spacing = SPACING
-courant = 0.2
-surface_detector = false
-[geometry]
-width = 0.05
-height = 0.1
-[loading]
-confining_stress = 50.0e3
-cap = "free"
-axial_strain = 0.004
-axial_velocity = 0.01
-[output]
-frames = 0
-plots = false
-measuring_points = [0.0, 0.05, 0.0087, 0.0313]
-)";
 
 struct Reading {
   double stress[6];
@@ -53,16 +29,12 @@ struct Reading {
 
 // The last reading of each point in measuring_points.csv.
 std::vector<Reading> final_readings(const std::string& spacing) {
-  std::string text = kScene;
-  text.replace(text.find("SPACING"), 7, spacing);
-  const std::string folder =
-      (std::filesystem::temp_directory_path() / ("shearband_test_sph_measuring_" + spacing))
-          .string();
-  Config config = Config::from_string(text, "measuring.toml");
-  sph::RunOptions options;
-  options.directory = folder;
-  options.progress = false;
-  sph::run_scene(config, options);
+  std::string text = replaced(kElasticBiaxial, "spacing = 0.005", "spacing = " + spacing);
+  text = replaced(text, "axial_velocity = 0.05", "axial_velocity = 0.01");
+  text += "measuring_points = [0.0, 0.05, 0.0087, 0.0313]\n";  // [output] is the last table
+  const std::string name = "measuring_" + spacing;
+  run(text, name);
+  const std::string folder = output_folder(name);
   std::ifstream csv(folder + "/measuring_points.csv");
   std::string line;
   std::getline(csv, line);

@@ -9,22 +9,12 @@
 
 #include "models/errors.hpp"
 #include "sph/scene.hpp"
+#include "tests/sph/scene_test_support.hpp"
 
 using namespace shearband;
+using namespace shearband::testing;
 
 namespace {
-std::string output_folder(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("shearband_test_sph_" + name)).string();
-}
-
-nlohmann::json run(const std::string& text, const std::string& name) {
-  Config config = Config::from_string(text, name + ".toml");
-  sph::RunOptions options;
-  options.directory = output_folder(name);
-  options.progress = false;
-  return sph::run_scene(config, options);
-}
-
 const char* kDisc = R"(
 [scene]
 type = "confined-disc"
@@ -49,37 +39,6 @@ duration = 0.004
 frames = 2
 plots = false
 )";
-
-const char* kElasticBiaxial = R"(
-[scene]
-type = "biaxial"
-[material]
-model = "linear-elastic"
-E = 16.64e6
-nu = 0.3
-density = 1530.0
-[sph]
-spacing = 0.005
-courant = 0.2
-surface_detector = false
-[geometry]
-width = 0.05
-height = 0.1
-[loading]
-confining_stress = 50.0e3
-cap = "free"
-axial_strain = 0.004
-axial_velocity = 0.05
-[output]
-frames = 0
-plots = false
-)";
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), to);
-  return text;
-}
 
 // Table 4.1 soil (nu = 0.3 assumed, E from G of test 1 or 2), the biaxial specimen at dx = 5 mm,
 // fixed cap, to 2 %: the peak tests with and without the free-surface detector.
