@@ -257,7 +257,10 @@ bool thesis_plastic_step(const MohrCoulombParameters& parameters,
 // unless its step would carry the state across an edge (two principal stresses, read in the
 // start's principal frame, change order): a step that crosses an edge belongs to both of its
 // planes, and taking it on one plane and scaling back (Eq 3.76) is what keeps the Chen-Mizuno
-// rule from converging along edges. Returns whether a corner rule was used.
+// rule from converging along edges. Returns whether a corner rule was used. Known limit: the
+// state keeps the small offset from the edge with which it arrived, and once the steps are too
+// small to cross that offset it falls back to face steps (docs/verification.md: error 4.4e-3 at
+// 2e4 steps per segment on the strain path, after first order down to 3.3e-5 at 1e4).
 bool koiter_plastic_step(const MohrCoulombParameters& parameters,
                          const ExplicitSchemeOptions& options, const MohrCoulombStrength& strength,
                          Vector6& stress, double& plastic_strain, const Vector6& strain) {
