@@ -175,9 +175,9 @@ void Engine<D>::advance_state(const MaterialState* before, double dt, MaterialSt
   const MaterialState* start = before;
   if (nonlocal_) start = nonlocal_start(before);
   // One model call per block of particles (each particle's update is independent of the others).
-  constexpr long kBlock = 256;
+  constexpr long kBlock = 32;
   const long blocks = (soil + kBlock - 1) / kBlock;
-  SHEARBAND_PARALLEL_FOR
+  SHEARBAND_PARALLEL_FOR_BLOCKS
   for (long block = 0; block < blocks; ++block) {
     const long begin = block * kBlock, end = std::min(soil, begin + kBlock);
     for (long i = begin; i < end; ++i) {

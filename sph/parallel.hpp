@@ -7,8 +7,10 @@
 
 #ifdef _OPENMP
 #define SHEARBAND_PARALLEL_FOR _Pragma("omp parallel for schedule(static)")
+#define SHEARBAND_PARALLEL_FOR_BLOCKS _Pragma("omp parallel for schedule(dynamic, 1)")
 #else
 #define SHEARBAND_PARALLEL_FOR
+#define SHEARBAND_PARALLEL_FOR_BLOCKS
 #endif
 
 namespace shearband::sph {

@@ -206,9 +206,11 @@ Setup<D> build(const SpecimenSpec& spec, const SpecimenShape& shape) {
 }
 
 // Elastic strain energy of a stress (J/m3): p^2 / (2K) + q^2 / (6G).
+// p and q as invariants() computes them, without its Lode angle (this runs at every history row).
 double elastic_energy(const Vector6& stress, const ElasticConstants& elastic) {
-  const Invariants at = invariants(stress);
-  return 0.5 * at.p * at.p / elastic.bulk + at.q * at.q / (6.0 * elastic.shear);
+  const double p = -trace(stress) / 3.0;
+  const double q = std::sqrt(3.0 * 0.5 * deviator(stress).squaredNorm());
+  return 0.5 * p * p / elastic.bulk + q * q / (6.0 * elastic.shear);
 }
 
 enum Column {
