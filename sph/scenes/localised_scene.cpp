@@ -44,6 +44,24 @@ nlohmann::json band_json(const LocalisedBand& band) {
   return j;
 }
 
+// The particles where det Q <= 0 first appeared: index among the soil particles and position
+// at that row and at the end of the case.
+nlohmann::json onset_json(const std::vector<long>& index, const std::vector<double>& at_onset,
+                          const std::vector<double>& at_end, int dimension) {
+  nlohmann::json j;
+  j["index"] = index;
+  auto points = [dimension](const std::vector<double>& flat) {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t k = 0; k + dimension <= flat.size(); k += dimension) {
+      list.push_back(std::vector<double>(flat.begin() + k, flat.begin() + k + dimension));
+    }
+    return list;
+  };
+  j["position_at_onset"] = points(at_onset);
+  j["position_at_end"] = points(at_end);
+  return j;
+}
+
 }  // namespace
 
 template <int D>
@@ -80,12 +98,27 @@ void LocalisedScene<D>::measure(int k, const Engine<D>& engine, double* row) {
   own[1] = fields.negative_fraction;
   own[2] = fields.total_work;
   own[3] = fields.normalised_work;
+  if (onsets_.size() <= static_cast<std::size_t>(k)) onsets_.resize(k + 1);
+  Onset& onset = onsets_[k];
+  if (onset.index.empty() && fields.negative_fraction > 0.0) {
+    for (std::size_t i = 0; i < fields.determinant.size(); ++i) {
+      if (!(fields.determinant[i] <= 0.0)) continue;
+      onset.index.push_back(static_cast<long>(i));
+      for (int c = 0; c < D; ++c) onset.at_onset.push_back(engine.particles().position[i][c]);
+    }
+  }
   monitor_.mark(engine.particles());
 }
 
 template <int D>
 void LocalisedScene<D>::finish_case(int k, const Engine<D>& engine) {
   scene_.finish_case(k, engine);
+  if (onsets_.size() <= static_cast<std::size_t>(k)) onsets_.resize(k + 1);
+  Onset& onset = onsets_[k];
+  onset.at_end.clear();
+  for (long i : onset.index) {
+    for (int c = 0; c < D; ++c) onset.at_end.push_back(engine.particles().position[i][c]);
+  }
   if constexpr (D == 2) {
     if (bands_.size() <= static_cast<std::size_t>(k)) bands_.resize(k + 1);
     bands_[k] = engine_shear_band(engine);
@@ -115,6 +148,10 @@ nlohmann::json LocalisedScene<D>::summary(LoopResult& result) {
       monitor_.evaluated_particles() > 0.0
           ? 1e6 * monitor_.seconds() / monitor_.evaluated_particles()
           : 0.0;
+  nlohmann::json onsets = nlohmann::json::array();
+  for (const Onset& onset : onsets_)
+    onsets.push_back(onset_json(onset.index, onset.at_onset, onset.at_end, D));
+  localisation["detQ_onset_particles"] = onsets.size() == 1 ? onsets.front() : onsets;
   summary["localisation"] = localisation;
   if constexpr (D == 2) {
     if (bands_.size() == 1) {
@@ -142,6 +179,12 @@ void LocalisedScene<D>::save(std::ostream& out) const {
     }
     put(out, static_cast<unsigned long long>(band.particles));
   }
+  put(out, static_cast<unsigned long long>(onsets_.size()));
+  for (const Onset& onset : onsets_) {
+    put_vector(out, onset.index);
+    put_vector(out, onset.at_onset);
+    put_vector(out, onset.at_end);
+  }
 }
 
 template <int D>
@@ -162,6 +205,14 @@ void LocalisedScene<D>::restore(std::istream& in) {
     }
     get(in, particles);
     band.particles = particles;
+  }
+  get(in, count);
+  if (count > 1000000) throw InputError("checkpoint: the file is damaged (onset count)");
+  onsets_.assign(count, Onset{});
+  for (Onset& onset : onsets_) {
+    get_vector(in, onset.index);
+    get_vector(in, onset.at_onset);
+    get_vector(in, onset.at_end);
   }
 }
 

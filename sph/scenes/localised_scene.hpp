@@ -6,8 +6,10 @@
 // - frames: the point fields detQ_min, detQ_angle and d2W.
 // - summary.json: `localisation` with the first row where det Q <= 0 anywhere and the first row
 //   where the global second-order work is <= 0 (with the scene's columns at those rows), and the
-//   cost of the evaluations; `shear_band` with the band measure of the deviatoric strain at the
-//   end of each case (sph/analysis/shear_band_measure.hpp; plane strain only).
+//   cost of the evaluations, and the particles where det Q <= 0 first appeared (their positions
+//   then and at the end of the case, to compare with the band that forms later); `shear_band`
+//   with the band measure of the deviatoric strain at the end of each case
+//   (sph/analysis/shear_band_measure.hpp; plane strain only).
 #pragma once
 
 #include "sph/analysis/localisation_fields.hpp"
@@ -61,6 +63,13 @@ class LocalisedScene final : public Scene<D> {
   std::size_t own_;  // the scene's columns: the wrapper's start after them
   LocalisationMonitor<D> monitor_;
   std::vector<LocalisedBand> bands_;  // per finished case
+  // Per case: the soil particles with det Q <= 0 at the first row where any has it, and their
+  // positions then and at the end of the case (x, y, and z in 3D, one after the other).
+  struct Onset {
+    std::vector<long> index;
+    std::vector<double> at_onset, at_end;
+  };
+  std::vector<Onset> onsets_;
 };
 
 extern template class LocalisedScene<2>;
