@@ -47,31 +47,4 @@ nlohmann::json run_scene(Config& config, const RunOptions& options);
 double mohr_coulomb_deviatoric_strength(double lateral_stress, double cohesion,
                                         double friction_angle);
 
-// The dominant shear band among particles at (x, y) with deviatoric strain `strain`, by a Hough
-// transform on the most strained 20 % (see scene.cpp); `spacing` is the particle spacing.
-// `angle`: inclination in degrees from the x axis, folded into [0, 90] (0 when nothing is
-// localised). `contrast`: the best score of the transform over its median score over the
-// inclinations: about 1 for a diffuse or uniform field. `valid`: contrast at least
-// kShearBandContrast, i.e. one band, or an X pair whose branches share the folded inclination,
-// carries the localised strain. `thickness` (m, 0 unless valid): the width at half height of the
-// strain profile across the band.
-struct ShearBand {
-  double angle;
-  bool valid;
-  double contrast;
-  double thickness;
-};
-// On synthetic fields (tests/sph/test_band_angle.cpp) a band or an X reads a contrast of 3 or
-// more, a diffuse patch below 1.5.
-inline constexpr double kShearBandContrast = 2.0;
-ShearBand measure_shear_band(const std::vector<double>& x, const std::vector<double>& y,
-                             const std::vector<double>& strain, double spacing);
-double shear_band_angle(const std::vector<double>& x, const std::vector<double>& y,
-                        const std::vector<double>& strain, double spacing);
-// The width at half height (above the median) of the strain profile across a band at
-// `inclination_degrees`, binned one spacing wide along its normal.
-double band_thickness(const std::vector<double>& x, const std::vector<double>& y,
-                      const std::vector<double>& strain, double inclination_degrees,
-                      double spacing);
-
 }  // namespace shearband::sph

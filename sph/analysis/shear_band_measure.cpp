@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "core/constants.hpp"
+#include "sph/binary_io.hpp"
 
 namespace shearband::sph {
 
@@ -32,8 +33,9 @@ struct Points {
   std::vector<std::size_t> band;  // particles above half the amplitude
 };
 
-// The inclination and offset of the strip (two spacings wide) holding the most band excess.
-Line hough_line(const Points& p, double spacing) {
+// The inclination and offset of the strip (two spacings wide) holding the most band excess, and
+// the contrast of that best score over the median score of the inclinations.
+Line hough_line(const Points& p, double spacing, double& contrast) {
   double cx = 0.0, cy = 0.0, total = 0.0, reach = 0.0;
   for (std::size_t i : p.band) {
     cx += p.excess[i] * p.x[i];
@@ -45,7 +47,7 @@ Line hough_line(const Points& p, double spacing) {
   for (std::size_t i : p.band) reach = std::max(reach, std::hypot(p.x[i] - cx, p.y[i] - cy));
   const double bin = 2.0 * spacing;
   const int bins = 2 * static_cast<int>(std::ceil(reach / bin)) + 3;
-  std::vector<double> histogram(bins);
+  std::vector<double> histogram(bins), scores;
   double best = -1.0;
   Line line{cx, cy, 0.0};
   for (int step = 0; step < 360; ++step) {
@@ -60,6 +62,7 @@ Line hough_line(const Points& p, double spacing) {
       if (low + 1 < bins) histogram[low + 1] += p.excess[i] * share;
     }
     const auto top = std::max_element(histogram.begin(), histogram.end());
+    scores.push_back(*top);
     if (*top > best) {
       best = *top;
       const double offset = (static_cast<double>(top - histogram.begin()) - 0.5 * (bins - 1)) * bin;
@@ -67,6 +70,9 @@ Line hough_line(const Points& p, double spacing) {
               trial.angle};
     }
   }
+  std::nth_element(scores.begin(), scores.begin() + scores.size() / 2, scores.end());
+  const double median = scores[scores.size() / 2];
+  contrast = median > 0.0 ? best / median : 0.0;
   return line;
 }
 
@@ -182,11 +188,89 @@ Line shifted(const Line& line, double offset) {
           line.angle};
 }
 
+// One band fitted to `p.band`: the Hough strip, recentred on its half-maximum profile, the
+// principal axis of its particles, and the profile across that axis.
+struct Fit {
+  bool found = false;
+  Line line;
+  Profile profile;
+  double contrast = 0.0;
+};
+
+Fit fit_band(const Points& p, double spacing) {
+  Fit fit;
+  fit.line = hough_line(p, spacing, fit.contrast);
+  fit.profile = half_maximum_width(p, fit.line, spacing);
+  if (fit.profile.found) {
+    fit.line = shifted(fit.line, fit.profile.centre);
+    fit.line = principal_axis(p, fit.line, std::max(fit.profile.thickness, 2.0 * spacing));
+    fit.profile = half_maximum_width(p, fit.line, spacing);
+  }
+  if (!fit.profile.found) return fit;
+  fit.line = shifted(fit.line, fit.profile.centre);
+  fit.found = true;
+  return fit;
+}
+
+bool near(const Fit& fit, double x, double y) {
+  return std::abs(fit.line.across(x, y)) <= fit.profile.thickness;
+}
+
+// Extent along the band of the band particles within one thickness of its axis.
+double band_length(const Points& p, const Fit& fit) {
+  double first = HUGE_VAL, last = -HUGE_VAL;
+  for (std::size_t i : p.band) {
+    if (!near(fit, p.x[i], p.y[i])) continue;
+    first = std::min(first, fit.line.along(p.x[i], p.y[i]));
+    last = std::max(last, fit.line.along(p.x[i], p.y[i]));
+  }
+  return last > first ? last - first : 0.0;
+}
+
+double degrees_in_half_turn(double radians) {
+  return std::fmod(radians * 180.0 / kPi + 360.0, 180.0);
+}
+
+double folded(double direction) {
+  return direction <= 90.0 ? direction : 180.0 - direction;
+}
+
+// The second band of an X: fitted to the band particles more than one thickness off the first.
+// True when the pair is a conjugate X that holds kMinimumCaptured of the excess.
+bool conjugate_pair(const Points& p, const Fit& first, double spacing, ShearBand& band) {
+  Points rest{p.x, p.y, p.excess, {}};
+  for (std::size_t i : p.band) {
+    if (!near(first, p.x[i], p.y[i])) rest.band.push_back(i);
+  }
+  if (rest.band.size() < kMinimumMembers) return false;
+  const Fit second = fit_band(rest, spacing);
+  if (!second.found) return false;
+  double inside = 0.0, total = 0.0;
+  for (std::size_t i : p.band) {
+    total += p.excess[i];
+    if (near(first, p.x[i], p.y[i]) || near(second, p.x[i], p.y[i])) inside += p.excess[i];
+  }
+  const double direction = degrees_in_half_turn(second.line.angle);
+  const double apart = std::abs(direction - band.direction);
+  const bool mirrored = std::abs(folded(direction) - band.inclination) <= 10.0 &&
+                        std::min(apart, 180.0 - apart) > 20.0;
+  if (!mirrored || inside / total < kMinimumCaptured ||
+      band_length(p, second) < kMinimumAspect * second.profile.thickness) {
+    return false;
+  }
+  band.captured = inside / total;
+  band.second_direction = direction;
+  band.second_thickness = second.profile.thickness;
+  band.second_centre_x = second.line.x;
+  band.second_centre_y = second.line.y;
+  return true;
+}
+
 }  // namespace
 
-LocalisedBand measure_localised_band(const std::vector<double>& x, const std::vector<double>& y,
+ShearBand measure_shear_band(const std::vector<double>& x, const std::vector<double>& y,
                              const std::vector<double>& value, double spacing) {
-  LocalisedBand band;
+  ShearBand band;
   const std::size_t n = value.size();
   if (n < 4 * kMinimumMembers || spacing <= 0.0) {
     band.reason = "too few particles to measure a band";
@@ -214,43 +298,86 @@ LocalisedBand measure_localised_band(const std::vector<double>& x, const std::ve
     band.reason = "fewer than 8 particles above half the amplitude";
     return band;
   }
-  Line line = hough_line(points, spacing);
-  Profile profile = half_maximum_width(points, line, spacing);
-  if (profile.found) {
-    line = shifted(line, profile.centre);
-    line = principal_axis(points, line, std::max(profile.thickness, 2.0 * spacing));
-    profile = half_maximum_width(points, line, spacing);
-  }
-  if (!profile.found) {
+  const Fit fit = fit_band(points, spacing);
+  band.contrast = fit.contrast;
+  if (!fit.found) {
     band.reason = "no half-maximum width across the strongest strip";
     return band;
   }
-  line = shifted(line, profile.centre);
-  double inside = 0.0, total = 0.0, first = HUGE_VAL, last = -HUGE_VAL;
+  double inside = 0.0, total = 0.0;
   for (std::size_t i : points.band) {
     total += points.excess[i];
-    if (std::abs(line.across(x[i], y[i])) > profile.thickness) continue;
-    inside += points.excess[i];
-    first = std::min(first, line.along(x[i], y[i]));
-    last = std::max(last, line.along(x[i], y[i]));
+    if (near(fit, x[i], y[i])) inside += points.excess[i];
   }
-  double direction = line.angle * 180.0 / kPi;
-  direction = std::fmod(direction + 360.0, 180.0);
-  band.direction = direction;
-  band.inclination = direction <= 90.0 ? direction : 180.0 - direction;
-  band.thickness = profile.thickness;
-  band.centre_x = line.x;
-  band.centre_y = line.y;
+  band.direction = degrees_in_half_turn(fit.line.angle);
+  band.inclination = folded(band.direction);
+  band.thickness = fit.profile.thickness;
+  band.centre_x = fit.line.x;
+  band.centre_y = fit.line.y;
   band.captured = inside / total;
-  band.length = last - first;
-  if (band.captured < kMinimumCaptured) {
-    band.reason = "more than 25 % of the localised strain lies off the band: not a single band";
-  } else if (band.length < kMinimumAspect * band.thickness) {
+  band.length = band_length(points, fit);
+  if (band.length < kMinimumAspect * band.thickness) {
     band.reason = "the localised strain is a patch, not a band (shorter than 3 thicknesses)";
-  } else {
+  } else if (band.captured >= kMinimumCaptured) {
     band.valid = true;
+    band.bands = 1;
+  } else if (conjugate_pair(points, fit, spacing, band)) {
+    band.valid = true;
+    band.bands = 2;
+  } else {
+    band.reason =
+        "more than 25 % of the localised strain lies off the band and off any conjugate band";
   }
   return band;
+}
+
+nlohmann::json shear_band_json(const ShearBand& band) {
+  nlohmann::json j;
+  j["valid"] = band.valid;
+  if (!band.valid) j["reason"] = band.reason;
+  j["bands"] = band.bands;
+  j["inclination"] = band.inclination;
+  j["direction"] = band.direction;
+  j["thickness"] = band.thickness;
+  j["length"] = band.length;
+  j["centre"] = {band.centre_x, band.centre_y};
+  j["captured"] = band.captured;
+  j["particles"] = band.particles;
+  j["contrast"] = band.contrast;
+  if (band.bands == 2) {
+    j["conjugate"] = {{"direction", band.second_direction},
+                      {"thickness", band.second_thickness},
+                      {"centre", {band.second_centre_x, band.second_centre_y}}};
+  }
+  return j;
+}
+
+namespace {
+template <class Band, class Number, class Text>
+void each_field(Band& band, Number number, Text text) {
+  number(band.valid);
+  number(band.bands);
+  text(band.reason);
+  for (auto* value :
+       {&band.inclination, &band.direction, &band.thickness, &band.length, &band.centre_x,
+        &band.centre_y, &band.captured, &band.contrast, &band.second_direction,
+        &band.second_thickness, &band.second_centre_x, &band.second_centre_y}) {
+    number(*value);
+  }
+  number(band.particles);
+}
+}  // namespace
+
+void save_shear_band(std::ostream& out, const ShearBand& band) {
+  each_field(
+      band, [&out](const auto& value) { binary::put(out, value); },
+      [&out](const std::string& text) { binary::put_string(out, text); });
+}
+
+void restore_shear_band(std::istream& in, ShearBand& band) {
+  each_field(
+      band, [&in](auto& value) { binary::get(in, value); },
+      [&in](std::string& text) { binary::get_string(in, text); });
 }
 
 }  // namespace shearband::sph

@@ -13,29 +13,51 @@
 //    crossing or parallel bands, or a diffuse field, leave much of it outside), and a length
 //    along the line of at least three thicknesses (a strain concentration at a corner of an
 //    elastic specimen is a patch, not a band).
+// 5. Conjugate pair: when one band holds less than 75 %, steps 2-3 are repeated on the band
+//    particles more than one thickness off the first band; the two are a valid X (thesis Figs
+//    4.6, 5.10) when together they hold 75 %, the second is a band by the length test, and the
+//    two lie symmetric about the vertical (folded inclinations within 10 degrees, directions
+//    more than 20 degrees apart: two parallel bands are not an X).
+// 6. Contrast: the Hough search's best score over its median over the inclinations (about 1 for
+//    a diffuse or uniform field, 3 or more for a band or an X), reported, not a validity test.
 //
-// The inclination is in degrees from the x axis folded into [0, 90], the convention of the
-// scenes' shear_band_angle (sph/scene.hpp); `direction` keeps the unfolded angle in [0, 180).
+// One measure for every scene: the specimen scenes' shear_band_angle keys and the localisation
+// fields' `shear_band` (sph/scenes/localised_scene.hpp). The inclination is in degrees from the x
+// axis folded into [0, 90]; `direction` keeps the unfolded angle in [0, 180).
 #pragma once
 
+#include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace shearband::sph {
 
-struct LocalisedBand {
+struct ShearBand {
   bool valid = false;
-  std::string reason;                     // why not valid; empty when valid
-  double inclination = 0.0;               // degrees from x, in [0, 90]
-  double direction = 0.0;                 // degrees from x, in [0, 180)
-  double thickness = 0.0;                 // m, full width at half maximum across the band
-  double length = 0.0;                    // m, extent of the band particles along the band
+  int bands = 0;             // 1: a single band; 2: a conjugate pair (X), the first the stronger
+  std::string reason;        // why not valid; empty when valid
+  double inclination = 0.0;  // degrees from x, in [0, 90]
+  double direction = 0.0;    // degrees from x, in [0, 180)
+  double thickness = 0.0;    // m, full width at half maximum across the band
+  double length = 0.0;       // m, extent of the band particles along the band
   double centre_x = 0.0, centre_y = 0.0;  // a point on the band's axis
   double captured = 0.0;      // share of the band particles' excess within one thickness
   std::size_t particles = 0;  // band particles (above half the excess)
+  double contrast = 0.0;      // Hough best score over its median score
+  // The second band of a conjugate pair (bands = 2): direction, thickness and a point on it.
+  double second_direction = 0.0, second_thickness = 0.0;
+  double second_centre_x = 0.0, second_centre_y = 0.0;
 };
 
-LocalisedBand measure_localised_band(const std::vector<double>& x, const std::vector<double>& y,
+ShearBand measure_shear_band(const std::vector<double>& x, const std::vector<double>& y,
                              const std::vector<double>& value, double spacing);
+
+// The summary object of a band (valid, reason when not, inclination, direction, thickness,
+// length, centre, captured, particles, contrast, bands, and the conjugate band when there is one).
+nlohmann::json shear_band_json(const ShearBand& band);
+// Checkpoint form.
+void save_shear_band(std::ostream& out, const ShearBand& band);
+void restore_shear_band(std::istream& in, ShearBand& band);
 
 }  // namespace shearband::sph

@@ -30,20 +30,6 @@ nlohmann::json first_non_positive(const LoopResult& result, const std::vector<st
   return nullptr;
 }
 
-nlohmann::json band_json(const LocalisedBand& band) {
-  nlohmann::json j;
-  j["valid"] = band.valid;
-  if (!band.valid) j["reason"] = band.reason;
-  j["inclination"] = band.inclination;
-  j["direction"] = band.direction;
-  j["thickness"] = band.thickness;
-  j["length"] = band.length;
-  j["centre"] = {band.centre_x, band.centre_y};
-  j["captured"] = band.captured;
-  j["particles"] = band.particles;
-  return j;
-}
-
 // The particles where det Q <= 0 first appeared: index among the soil particles and position
 // at that row and at the end of the case.
 nlohmann::json onset_json(const std::vector<long>& index, const std::vector<double>& at_onset,
@@ -65,7 +51,7 @@ nlohmann::json onset_json(const std::vector<long>& index, const std::vector<doub
 }  // namespace
 
 template <int D>
-LocalisedBand engine_shear_band(const Engine<D>& engine) {
+ShearBand engine_shear_band(const Engine<D>& engine) {
   const auto& particles = engine.particles();
   std::vector<double> x, y, strain;
   for (std::size_t i = 0; i < particles.soil_count; ++i) {
@@ -73,7 +59,7 @@ LocalisedBand engine_shear_band(const Engine<D>& engine) {
     y.push_back(particles.position[i][1]);
     strain.push_back(deviatoric_strain(particles.strain[i]));
   }
-  return measure_localised_band(x, y, strain, engine.settings().spacing);
+  return measure_shear_band(x, y, strain, engine.settings().spacing);
 }
 
 template <int D>
@@ -155,10 +141,10 @@ nlohmann::json LocalisedScene<D>::summary(LoopResult& result) {
   summary["localisation"] = localisation;
   if constexpr (D == 2) {
     if (bands_.size() == 1) {
-      summary["shear_band"] = band_json(bands_.front());
+      summary["shear_band"] = shear_band_json(bands_.front());
     } else if (!bands_.empty()) {
       summary["shear_band"] = nlohmann::json::array();
-      for (const LocalisedBand& band : bands_) summary["shear_band"].push_back(band_json(band));
+      for (const ShearBand& band : bands_) summary["shear_band"].push_back(shear_band_json(band));
     }
   }
   return summary;
@@ -170,15 +156,7 @@ void LocalisedScene<D>::save(std::ostream& out) const {
   scene_.save(out);
   monitor_.save(out);
   put(out, static_cast<unsigned long long>(bands_.size()));
-  for (const LocalisedBand& band : bands_) {
-    put(out, band.valid);
-    put_string(out, band.reason);
-    for (double value : {band.inclination, band.direction, band.thickness, band.length,
-                         band.centre_x, band.centre_y, band.captured}) {
-      put(out, value);
-    }
-    put(out, static_cast<unsigned long long>(band.particles));
-  }
+  for (const ShearBand& band : bands_) save_shear_band(out, band);
   put(out, static_cast<unsigned long long>(onsets_.size()));
   for (const Onset& onset : onsets_) {
     put_vector(out, onset.index);
@@ -192,20 +170,11 @@ void LocalisedScene<D>::restore(std::istream& in) {
   using namespace binary;
   scene_.restore(in);
   monitor_.restore(in);
-  unsigned long long count = 0, particles = 0;
+  unsigned long long count = 0;
   get(in, count);
   if (count > 1000000) throw InputError("checkpoint: the file is damaged (band count)");
-  bands_.assign(count, LocalisedBand{});
-  for (LocalisedBand& band : bands_) {
-    get(in, band.valid);
-    get_string(in, band.reason);
-    for (double* value : {&band.inclination, &band.direction, &band.thickness, &band.length,
-                          &band.centre_x, &band.centre_y, &band.captured}) {
-      get(in, *value);
-    }
-    get(in, particles);
-    band.particles = particles;
-  }
+  bands_.assign(count, ShearBand{});
+  for (ShearBand& band : bands_) restore_shear_band(in, band);
   get(in, count);
   if (count > 1000000) throw InputError("checkpoint: the file is damaged (onset count)");
   onsets_.assign(count, Onset{});
@@ -216,7 +185,7 @@ void LocalisedScene<D>::restore(std::istream& in) {
   }
 }
 
-template LocalisedBand engine_shear_band<2>(const Engine<2>&);
+template ShearBand engine_shear_band<2>(const Engine<2>&);
 template class LocalisedScene<2>;
 template class LocalisedScene<3>;
 

@@ -24,7 +24,7 @@ inline const std::vector<std::string> kLocalisationColumns = {"detQ_min", "detQ_
 
 // The band measure of the deviatoric strain field of the engine's soil particles.
 template <int D>
-LocalisedBand engine_shear_band(const Engine<D>& engine);
+ShearBand engine_shear_band(const Engine<D>& engine);
 
 template <int D>
 class LocalisedScene final : public Scene<D> {
@@ -62,7 +62,7 @@ class LocalisedScene final : public Scene<D> {
   Scene<D>& scene_;
   std::size_t own_;  // the scene's columns: the wrapper's start after them
   LocalisationMonitor<D> monitor_;
-  std::vector<LocalisedBand> bands_;  // per finished case
+  std::vector<ShearBand> bands_;  // per finished case
   // Per case: the soil particles with det Q <= 0 at the first row where any has it, and their
   // positions then and at the end of the case (x, y, and z in 3D, one after the other).
   struct Onset {

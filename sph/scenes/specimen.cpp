@@ -14,6 +14,7 @@
 #include "core/constants.hpp"
 #include "core/errors.hpp"
 #include "models/model_factory.hpp"
+#include "sph/analysis/shear_band_measure.hpp"
 #include "sph/output.hpp"
 #include "sph/run_loop.hpp"
 #include "sph/scenes/scene_support.hpp"
@@ -334,30 +335,29 @@ class SpecimenScene final : public Scene<D> {
   }
   void measure(int, const Engine<D>& engine, double* out) override;
   void after_step(int, const Engine<D>& engine) override {
-    if (!loading_ || band_at_strain_.angle >= 0.0) return;
+    if (!loading_ || band_measured_) return;
     const auto& walls = engine.walls();
     const double height = walls[top_].plane - walls[bottom_].plane;
-    if (1.0 - height / spec_.height >= band_strain_) band_at_strain_ = measure_band(engine);
+    if (1.0 - height / spec_.height >= band_strain_) {
+      band_at_strain_ = measure_band(engine);
+      band_measured_ = true;
+    }
   }
   void finish_case(int, const Engine<D>& engine) override;
   nlohmann::json summary(LoopResult& result) override;
   void write_data(const LoopResult& result, const std::string& directory) override;
   nlohmann::json write_outputs(const LoopResult& result, const std::string& directory) override;
   void save(std::ostream& out) const override {
-    binary::put(out, band_at_strain_.angle);
-    binary::put(out, band_at_strain_.contrast);
-    binary::put(out, band_at_strain_.thickness);
-    binary::put(out, static_cast<int>(band_at_strain_.valid));
+    binary::put(out, static_cast<int>(band_measured_));
+    save_shear_band(out, band_at_strain_);
     binary::put(out, static_cast<unsigned long long>(measuring_rows_.size()));
     for (const auto& row : measuring_rows_) binary::put_vector(out, row);
   }
   void restore(std::istream& in) override {
-    binary::get(in, band_at_strain_.angle);
-    binary::get(in, band_at_strain_.contrast);
-    binary::get(in, band_at_strain_.thickness);
-    int valid = 0;
-    binary::get(in, valid);
-    band_at_strain_.valid = valid != 0;
+    int measured = 0;
+    binary::get(in, measured);
+    band_measured_ = measured != 0;
+    restore_shear_band(in, band_at_strain_);
     unsigned long long rows = 0;
     binary::get(in, rows);
     measuring_rows_.resize(rows);
@@ -386,7 +386,8 @@ class SpecimenScene final : public Scene<D> {
   int top_ = -1, bottom_ = -1;
   std::size_t centre_particle_ = 0;
   double initial_volume_ = 0.0, initial_elastic_energy_ = 0.0;
-  ShearBand band_at_strain_{-1.0, false, 0.0, 0.0};
+  ShearBand band_at_strain_;
+  bool band_measured_ = false;
   // Rows of measuring_points.csv: time, point, stress and strain components.
   std::vector<std::vector<double>> measuring_rows_;
   nlohmann::json final_;  // summary keys of the last state
@@ -532,14 +533,16 @@ void SpecimenScene<D>::finish_case(int, const Engine<D>& engine) {
   }
   if (loading_) {
     const ShearBand last = measure_band(engine);
-    const ShearBand& at_strain = band_at_strain_.angle >= 0.0 ? band_at_strain_ : last;
-    final_["shear_band_angle"] = at_strain.angle;
+    const ShearBand& at_strain = band_measured_ ? band_at_strain_ : last;
+    final_["shear_band_angle"] = at_strain.inclination;
     final_["shear_band_angle_valid"] = at_strain.valid;
     final_["shear_band_contrast"] = at_strain.contrast;
-    final_["shear_band_thickness"] = at_strain.thickness;
-    final_["shear_band_angle_final"] = last.angle;
+    final_["shear_band_thickness"] = at_strain.valid ? at_strain.thickness : 0.0;
+    final_["shear_band_angle_final"] = last.inclination;
     final_["shear_band_angle_final_valid"] = last.valid;
-    final_["shear_band_thickness_final"] = last.thickness;
+    final_["shear_band_thickness_final"] = last.valid ? last.thickness : 0.0;
+    final_["shear_band_at_strain"] = shear_band_json(at_strain);
+    final_["shear_band_final"] = shear_band_json(last);
     return;
   }
   double mean = 0.0, volume = 0.0, spread = 0.0, worst = 0.0;

@@ -1,4 +1,5 @@
-// The shear-band inclination estimator of the biaxial and triaxial scenes on synthetic particle
+// The shear-band measure (sph/analysis/shear_band_measure.hpp) as the biaxial and triaxial scenes
+// use it for their shear_band_angle keys, on synthetic particle
 // fields with a known band geometry: a single band and X-shaped pairs at inclinations spanning
 // the Roscoe (45 deg), Arthur (45 + phi/4 + psi/4) and Coulomb (45 + phi/2) values, on jittered
 // particles with background noise.
@@ -7,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "sph/scene.hpp"
+#include "sph/analysis/shear_band_measure.hpp"
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -48,7 +49,7 @@ TEST_CASE("shear band angle of a single synthetic band") {
     const Field field = banded({inclination}, 0.05, 3);
     const double expected = inclination <= 90.0 ? inclination : 180.0 - inclination;
     INFO("band at " << inclination << " deg");
-    CHECK(shearband::sph::shear_band_angle(field.x, field.y, field.strain, 0.002) ==
+    CHECK(shearband::sph::measure_shear_band(field.x, field.y, field.strain, 0.002).inclination ==
           Approx(expected).margin(1.5));
   }
 }
@@ -60,7 +61,7 @@ TEST_CASE("shear band angle of a synthetic X-shaped pair of bands") {
     for (double centre : {0.05, 0.04}) {
       const Field field = banded({inclination, 180.0 - inclination}, centre, 11);
       INFO("X at " << inclination << " deg crossing at y = " << centre);
-      CHECK(shearband::sph::shear_band_angle(field.x, field.y, field.strain, 0.002) ==
+      CHECK(shearband::sph::measure_shear_band(field.x, field.y, field.strain, 0.002).inclination ==
             Approx(inclination).margin(1.5));
     }
   }
@@ -69,7 +70,7 @@ TEST_CASE("shear band angle of a synthetic X-shaped pair of bands") {
 TEST_CASE("shear band angle is zero without localisation") {
   const Field field = banded({}, 0.05, 5);
   std::vector<double> uniform(field.strain.size(), 0.01);
-  CHECK(shearband::sph::shear_band_angle(field.x, field.y, uniform, 0.002) == 0.0);
+  CHECK(shearband::sph::measure_shear_band(field.x, field.y, uniform, 0.002).inclination == 0.0);
 }
 
 TEST_CASE(
@@ -81,10 +82,13 @@ TEST_CASE(
     INFO("single band at " << inclination << ": contrast " << band.contrast);
     CHECK(band.valid);
     // The Gaussian profile of banded() (sigma = 3 mm, on 0.02 background) is 2.355 sigma =
-    // 7.1 mm wide at half height, measured across the band; binned at 2 mm.
-    CHECK(band.thickness == Approx(2.355 * 0.003).margin(0.0025));
+    // 7.1 mm wide at half height, measured across the band.
+    CHECK(band.thickness == Approx(2.355 * 0.003).epsilon(0.1));
+    CHECK(band.bands == 1);
     const Field cross = banded({inclination, 180.0 - inclination}, 0.05, 11);
-    CHECK(measure_shear_band(cross.x, cross.y, cross.strain, 0.002).valid);
+    const auto pair = measure_shear_band(cross.x, cross.y, cross.strain, 0.002);
+    CHECK(pair.valid);
+    CHECK(pair.bands == 2);
   }
   // A round patch of strain (radius 12 mm) at the centre: localised but no band.
   Field patch = banded({}, 0.05, 7);

@@ -114,19 +114,35 @@ TEST_CASE(
   // and where it first holds the band forms: the particles lie, at the end of the run, within
   // the band's half thickness (the measure's full width at half maximum) of its centre line, with
   // a margin of one spacing: the measure places the band's edges between lattice rows one
-  // spacing apart, so a particle of the row at the edge may sit up to one spacing outside them.
+  // spacing apart, so a particle of the row at the edge may sit up to one spacing outside them
+  // (for an X, within either band).
   CHECK(detq_strain < peak_strain);
   REQUIRE(band["valid"].get<bool>());
   const double spacing = 0.004;
-  const double direction = band["direction"].get<double>() * 3.14159265358979323846 / 180.0;
-  const double cx = band["centre"][0].get<double>(), cy = band["centre"][1].get<double>();
-  const double reach = 0.5 * band["thickness"].get<double>() + spacing;
+  // The band's axis, and for a conjugate pair (an X) the second band's too.
+  struct Axis {
+    double direction, x, y, reach;
+  };
+  constexpr double kRadians = 3.14159265358979323846 / 180.0;
+  std::vector<Axis> axes = {{band["direction"].get<double>() * kRadians,
+                             band["centre"][0].get<double>(), band["centre"][1].get<double>(),
+                             0.5 * band["thickness"].get<double>() + spacing}};
+  if (band["bands"].get<int>() == 2) {
+    const nlohmann::json& second = band["conjugate"];
+    axes.push_back({second["direction"].get<double>() * kRadians, second["centre"][0].get<double>(),
+                    second["centre"][1].get<double>(),
+                    0.5 * second["thickness"].get<double>() + spacing});
+  }
   const nlohmann::json& first = localisation["detQ_onset_particles"]["position_at_end"];
   REQUIRE(first.size() >= 1);
   for (const auto& p : first) {
-    const double across = -(p[0].get<double>() - cx) * std::sin(direction) +
-                          (p[1].get<double>() - cy) * std::cos(direction);
-    CHECK(std::abs(across) <= reach);
+    bool inside = false;
+    for (const Axis& axis : axes) {
+      const double across = -(p[0].get<double>() - axis.x) * std::sin(axis.direction) +
+                            (p[1].get<double>() - axis.y) * std::cos(axis.direction);
+      inside = inside || std::abs(across) <= axis.reach;
+    }
+    CHECK(inside);
   }
 
   // (b) Second-order work. While the soil is elastic (after the loading ramp of 0.15 %, before

@@ -1,7 +1,8 @@
 // The automatic shear-band measure on synthetic particle fields whose band is known in closed
 // form: a Gaussian profile of standard deviation s has full width at half maximum
 // 2 sqrt(2 ln 2) s, a top-hat band of width w has w; the inclination is the band's own. Two
-// crossing bands, two parallel bands and a uniform field are not one band (valid = false).
+// crossing bands are a conjugate pair (both directions found); two parallel bands and a uniform
+// field are not a band (valid = false).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -9,8 +10,8 @@
 
 #include "sph/analysis/shear_band_measure.hpp"
 
-using shearband::sph::measure_localised_band;
-using shearband::sph::LocalisedBand;
+using shearband::sph::measure_shear_band;
+using shearband::sph::ShearBand;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -53,8 +54,8 @@ Field banded(const std::vector<Band>& bands, unsigned seed) {
   return field;
 }
 
-LocalisedBand measure(const Field& field) {
-  return measure_localised_band(field.x, field.y, field.strain, kSpacing);
+ShearBand measure(const Field& field) {
+  return measure_shear_band(field.x, field.y, field.strain, kSpacing);
 }
 }  // namespace
 
@@ -63,7 +64,7 @@ TEST_CASE("shear band measure: inclination and half-maximum width of a Gaussian 
   for (double inclination : {35.0, 45.0, 52.6, 60.0, 127.4}) {
     for (double deviation : {0.0015, 0.003}) {
       INFO("band at " << inclination << " deg, standard deviation " << deviation << " m");
-      const LocalisedBand band = measure(banded({{inclination, 0.05, deviation}}, 3));
+      const ShearBand band = measure(banded({{inclination, 0.05, deviation}}, 3));
       CHECK(band.valid);
       CHECK(band.direction == Approx(inclination).margin(1.0));
       CHECK(band.inclination ==
@@ -80,29 +81,37 @@ TEST_CASE("shear band measure: inclination and half-maximum width of a Gaussian 
 TEST_CASE("shear band measure: width of a top-hat band") {
   for (double width : {0.004, 0.008, 0.012}) {
     INFO("top-hat band " << width << " m wide");
-    const LocalisedBand band = measure(banded({{55.0, 0.045, width, true}}, 5));
+    const ShearBand band = measure(banded({{55.0, 0.045, width, true}}, 5));
     CHECK(band.valid);
     CHECK(band.inclination == Approx(55.0).margin(1.0));
     CHECK(band.thickness == Approx(width).margin(0.5 * kSpacing));
   }
 }
 
-TEST_CASE("shear band measure: crossing or parallel bands are not a single band") {
+TEST_CASE("shear band measure: crossing bands are a conjugate pair, parallel bands no band") {
+  const double full_width = 2.0 * std::sqrt(2.0 * std::log(2.0));
   for (double inclination : {45.0, 55.0, 65.0}) {
     INFO("X at +-" << inclination << " deg");
-    const LocalisedBand band =
+    const ShearBand band =
         measure(banded({{inclination, 0.05, 0.002}, {180.0 - inclination, 0.05, 0.002}}, 11));
-    CHECK_FALSE(band.valid);
-    CHECK_FALSE(band.reason.empty());
+    CHECK(band.valid);
+    CHECK(band.bands == 2);
+    CHECK(band.inclination == Approx(inclination).margin(1.0));
+    // The two directions are theta and 180 - theta, in either order.
+    CHECK(std::min(band.direction, band.second_direction) == Approx(inclination).margin(1.0));
+    CHECK(std::max(band.direction, band.second_direction) ==
+          Approx(180.0 - inclination).margin(1.0));
+    CHECK(band.thickness == Approx(full_width * 0.002).epsilon(0.1));
+    CHECK(band.second_thickness == Approx(full_width * 0.002).epsilon(0.1));
   }
-  const LocalisedBand parallel = measure(banded({{50.0, 0.03, 0.002}, {50.0, 0.07, 0.002}}, 13));
+  const ShearBand parallel = measure(banded({{50.0, 0.03, 0.002}, {50.0, 0.07, 0.002}}, 13));
   CHECK_FALSE(parallel.valid);
 }
 
 TEST_CASE("shear band measure: a uniform field has no band") {
   Field field = banded({}, 5);
   std::fill(field.strain.begin(), field.strain.end(), 0.01);
-  const LocalisedBand band = measure(field);
+  const ShearBand band = measure(field);
   CHECK_FALSE(band.valid);
   CHECK(band.reason == "uniform field: nothing localised");
 }
