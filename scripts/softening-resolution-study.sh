@@ -5,8 +5,10 @@
 # spacings where h / dx stays within 1-3; nonlocal with l_c = 3 mm), and the l_c study at
 # dx = 2 mm (l_c = 0.5, 1, 2, 3, 5 mm). Writes study.csv (peak, strain at peak, plastic
 # dissipation at the end and after the peak, band angle and its validity, band thickness, CPU
-# time per run), one q-eps figure per mode and one for l_c, and keeps each run's
-# deviatoric_strain.png (the band) as <mode>-<dx>_strain.png.
+# time per run), one q-eps figure per mode and one for l_c, the band thickness at the end
+# (sph/analysis/shear_band_measure.hpp, full width at half maximum) against l_c and against dx
+# (softening_band_thickness.png), and keeps each run's deviatoric_strain.png (the band) as
+# <mode>-<dx>_strain.png.
 # Usage: scripts/softening-resolution-study.sh [WORK_DIR] [FIGURES_DIR]
 # Environment: SHEARBAND (binary), SPACINGS, LENGTHS, LC_SPACING (of the l_c study, 0.002), MODES,
 # STRAIN (final axial strain, 0.04),
@@ -29,7 +31,7 @@ modes="${MODES:-none fixed-kernel nonlocal}"
 lc_spacing="${LC_SPACING:-0.002}"
 mkdir -p "$work" "$figures"
 table="$work/study.csv"
-echo "mode,length_m,spacing_m,peak_kPa,strain_at_peak,q_end_kPa,dissipation_end_Pa,dissipation_after_peak_Pa,band_angle_deg,band_valid,band_thickness_m,cpu_s" > "$table"
+echo "mode,length_m,spacing_m,peak_kPa,strain_at_peak,q_end_kPa,dissipation_end_Pa,dissipation_after_peak_Pa,band_angle_deg,band_valid,band_thickness_m,band_angle_final_deg,band_valid_final,band_thickness_final_m,bands_final,cpu_s" > "$table"
 
 # One run and its row of study.csv.
 run() {
@@ -57,7 +59,9 @@ run() {
     END { printf "%s,%s,%s,%.2f,%.5f,%.2f,%.1f,%.1f,", mode, lc, dx, peak / 1e3, at,
                  last_q / 1e3, last_d, last_d - at_peak }
   ' "$out/history.csv" >> "$table"
-  echo "$(key shear_band_angle),$(key shear_band_angle_valid),$(key shear_band_thickness),$(key cpu_time)" >> "$table"
+  local bands
+  bands=$(grep -o '"shear_band_final": *{[^}]*' "$out/summary.json" | grep -o '"bands": *[0-9]*' | sed 's/.*: *//')
+  echo "$(key shear_band_angle),$(key shear_band_angle_valid),$(key shear_band_thickness),$(key shear_band_angle_final),$(key shear_band_angle_final_valid),$(key shear_band_thickness_final),${bands:-0},$(key cpu_time)" >> "$table"
   tail -1 "$table"
 }
 
@@ -105,4 +109,32 @@ plot softening_none_q.png "Table 5.1 biaxial, no regularisation (Fig 5.4)" "none
 plot softening_fixed_kernel_q.png "Table 5.1 biaxial, fixed kernel h = 5 mm (Fig 5.6)" "fixed-kernel-0.005-*" dx
 plot softening_nonlocal_q.png "Table 5.1 biaxial, nonlocal l_c = 3 mm, xi = 2 (Fig 5.8)" "nonlocal-0.003-*" dx
 plot softening_length_q.png "Table 5.1 biaxial, dx = $(awk -v d="$lc_spacing" 'BEGIN { print d * 1000 }') mm, nonlocal l_c study (Fig 5.12)" "nonlocal-*-$lc_spacing" lc
+# Band thickness at the end of each run (valid bands only): against dx for each mode at its
+# length, and against l_c at LC_SPACING; the line 2.5 dx (about three particles, the plain-SPH
+# band of Fig 5.5) for orientation.
+thickness_data="$work/band_thickness.dat"
+awk -F, 'NR > 1 && $13 == "true" { print $1, $2, $3, $14 }' "$table" > "$thickness_data"
+if [ -s "$thickness_data" ]; then
+  gnuplot <<GNUPLOT
+set terminal pngcairo size 1200,550
+set output '$figures/softening_band_thickness.png'
+set multiplot layout 1,2
+set grid
+set key below
+set ylabel 'band thickness at the end, FWHM (mm)'
+set xlabel 'particle spacing dx (mm)'
+set title 'band thickness against the spacing'
+set xrange [1.5:6.5]
+set yrange [0:*]
+plot '$thickness_data' using (\$1 eq "none" ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 7 lw 2 title 'none', \
+     '' using (\$1 eq "nonlocal" && \$2 == 0.003 ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 5 lw 2 title 'nonlocal, l_c = 3 mm', \
+     '' using (\$1 eq "fixed-kernel" ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 9 lw 2 title 'fixed kernel, h = 5 mm', \
+     2.5 * x with lines dt 2 lc rgb 'gray40' title '2.5 dx'
+set xlabel 'nonlocal length l_c (mm)'
+set title 'band thickness against l_c, dx = $(awk -v d="$lc_spacing" 'BEGIN { print d * 1000 }') mm'
+set xrange [0:5.5]
+plot '$thickness_data' using (\$1 eq "nonlocal" && \$3 == $lc_spacing ? \$2*1e3 : 1/0):(\$4*1e3) with linespoints pt 7 lw 2 title 'nonlocal, xi = 2'
+unset multiplot
+GNUPLOT
+fi
 echo "table: $table; figures: $figures"
