@@ -60,7 +60,7 @@ run() {
                  last_q / 1e3, last_d, last_d - at_peak }
   ' "$out/history.csv" >> "$table"
   local bands
-  bands=$(grep -o '"shear_band_final": *{[^}]*' "$out/summary.json" | grep -o '"bands": *[0-9]*' | sed 's/.*: *//')
+  bands=$(awk '/"shear_band_final"/ { inside = 1 } inside && /"bands"/ { gsub(/[^0-9]/, ""); print; exit }' "$out/summary.json")
   echo "$(key shear_band_angle),$(key shear_band_angle_valid),$(key shear_band_thickness),$(key shear_band_angle_final),$(key shear_band_angle_final_valid),$(key shear_band_thickness_final),${bands:-0},$(key cpu_time)" >> "$table"
   tail -1 "$table"
 }
@@ -113,7 +113,7 @@ plot softening_length_q.png "Table 5.1 biaxial, dx = $(awk -v d="$lc_spacing" 'B
 # length, and against l_c at LC_SPACING; the line 2.5 dx (about three particles, the plain-SPH
 # band of Fig 5.5) for orientation.
 thickness_data="$work/band_thickness.dat"
-awk -F, 'NR > 1 && $13 == "true" { print $1, $2, $3, $14 }' "$table" > "$thickness_data"
+awk -F, 'NR > 1 && $13 == "true" { print $1, $2, $3, $14 }' "$table" | sort -k1,1 -k2,2g -k3,3g > "$thickness_data"
 if [ -s "$thickness_data" ]; then
   gnuplot <<GNUPLOT
 set terminal pngcairo size 1200,550
@@ -123,17 +123,17 @@ set grid
 set key below
 set ylabel 'band thickness at the end, FWHM (mm)'
 set xlabel 'particle spacing dx (mm)'
-set title 'band thickness against the spacing'
+set title 'band thickness against the spacing (valid bands only)'
 set xrange [1.5:6.5]
 set yrange [0:*]
-plot '$thickness_data' using (\$1 eq "none" ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 7 lw 2 title 'none', \
-     '' using (\$1 eq "nonlocal" && \$2 == 0.003 ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 5 lw 2 title 'nonlocal, l_c = 3 mm', \
-     '' using (\$1 eq "fixed-kernel" ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 9 lw 2 title 'fixed kernel, h = 5 mm', \
+plot '$thickness_data' using (strcol(1) eq "none" ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 7 lw 2 title 'none', \
+     '' using (strcol(1) eq "nonlocal" && \$2 == 0.003 ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 5 lw 2 title 'nonlocal, l_c = 3 mm', \
+     '' using (strcol(1) eq "fixed-kernel" ? \$3*1e3 : 1/0):(\$4*1e3) with linespoints pt 9 lw 2 title 'fixed kernel, h = 5 mm', \
      2.5 * x with lines dt 2 lc rgb 'gray40' title '2.5 dx'
 set xlabel 'nonlocal length l_c (mm)'
-set title 'band thickness against l_c, dx = $(awk -v d="$lc_spacing" 'BEGIN { print d * 1000 }') mm'
+set title 'band thickness against l_c (valid bands only), dx = $(awk -v d="$lc_spacing" 'BEGIN { print d * 1000 }') mm'
 set xrange [0:5.5]
-plot '$thickness_data' using (\$1 eq "nonlocal" && \$3 == $lc_spacing ? \$2*1e3 : 1/0):(\$4*1e3) with linespoints pt 7 lw 2 title 'nonlocal, xi = 2'
+plot '$thickness_data' using (strcol(1) eq "nonlocal" && \$3 == $lc_spacing ? \$2*1e3 : 1/0):(\$4*1e3) with linespoints pt 7 lw 2 title 'nonlocal, xi = 2'
 unset multiplot
 GNUPLOT
 fi
