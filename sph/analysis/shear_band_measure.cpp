@@ -279,11 +279,13 @@ ShearBand measure_shear_band(const std::vector<double>& x, const std::vector<dou
   std::vector<double> sorted = value;
   std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
   const double background = sorted[n / 2];
-  const std::size_t top_count = std::max<std::size_t>(3, n / 100);
-  std::nth_element(sorted.begin(), sorted.begin() + top_count, sorted.end(), std::greater<>());
-  double top = 0.0;
-  for (std::size_t k = 0; k < top_count; ++k) top += sorted[k];
-  const double amplitude = top / top_count - background;
+  // The median of the top 5 %: where the two bands of an X cross their strains add, and a mean
+  // over the hottest 1 % would be the crossing's, about twice a band's, so that half of it would
+  // keep only the crossing and read a patch. Up to 2.5 % of the particles in a crossing leave the
+  // median of the top 5 % on the bands' ridge.
+  const std::size_t top_count = std::max<std::size_t>(3, n / 20);
+  std::nth_element(sorted.begin(), sorted.begin() + top_count / 2, sorted.end(), std::greater<>());
+  const double amplitude = sorted[top_count / 2] - background;
   if (!(amplitude > 1e-12 * std::max(1.0, std::abs(background)))) {
     band.reason = "uniform field: nothing localised";
     return band;

@@ -1,7 +1,8 @@
 // Automatic measure of a shear band in a plane-strain particle field (a strain-like value per
 // particle at x, y): its inclination and its thickness, and whether one band is there at all.
 //
-// 1. Background and amplitude: the median of the field and the excess of the top 1 % over it; the
+// 1. Background and amplitude: the median of the field and the excess of the median of its top
+//    5 % over it (robust to the crossing of an X, where two bands' strains add); the
 //    band's particles are those above half that excess.
 // 2. Direction: a Hough search over inclinations (0.5 degree steps) for the strip two spacings
 //    wide that holds the most excess of the band's particles (one branch of an X wins outright),

@@ -149,3 +149,27 @@ TEST_CASE("nonlocal regularisation: the softening branch does not follow the spa
   CHECK(spread(nonlocal_coarse[0], nonlocal_fine[0]) <
         0.5 * spread(local_coarse[0], local_fine[0]));
 }
+
+TEST_CASE("nonlocal regularisation: a longer l_c gives a thicker band") {
+  // Thesis §5.5.1, Fig 5.13: with the nonlocal operator (Eqs 5.27-5.28) the band width follows
+  // the characteristic length l_c, not the spacing (a smaller l_c, a thinner band). At dx = 4 mm
+  // (20 x 30 particles) to 3 %, l_c = 1 mm is below the spacing, so its band is the kernel's (about
+  // two spacings), while l_c = 3 mm spreads the softening over R_c = 18 mm. Asserted: both are
+  // bands (one or a conjugate pair), and the l_c = 3 mm band is thicker by more than half a
+  // spacing, the bin of the measure's profile (sph/analysis/shear_band_measure.hpp).
+  auto final_band = [](const char* length) {
+    sph::RunOptions options;
+    options.directory = output_folder(std::string("band_length_") + length);
+    const nlohmann::json summary = run_file(
+        softening_file(),
+        {"sph.spacing=0.004", "loading.axial_strain=0.03", "output.frames=0", "output.plots=false",
+         "regularisation.mode=\"nonlocal\"", std::string("regularisation.length=") + length},
+        options);
+    return summary["shear_band_final"];
+  };
+  const nlohmann::json short_band = final_band("0.001"), long_band = final_band("0.003");
+  INFO("l_c = 1 mm: " << short_band.dump() << "\nl_c = 3 mm: " << long_band.dump());
+  REQUIRE(short_band["valid"].get<bool>());
+  REQUIRE(long_band["valid"].get<bool>());
+  CHECK(long_band["thickness"].get<double>() > short_band["thickness"].get<double>() + 0.002);
+}
