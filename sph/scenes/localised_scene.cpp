@@ -30,24 +30,28 @@ nlohmann::json first_non_positive(const LoopResult& result, const std::vector<st
   return nullptr;
 }
 
-nlohmann::json band_json(const LocalisedBand& band) {
+// The particles where det Q <= 0 first appeared: index among the soil particles and position
+// at that row and at the end of the case.
+nlohmann::json onset_json(const std::vector<long>& index, const std::vector<double>& at_onset,
+                          const std::vector<double>& at_end, int dimension) {
   nlohmann::json j;
-  j["valid"] = band.valid;
-  if (!band.valid) j["reason"] = band.reason;
-  j["inclination"] = band.inclination;
-  j["direction"] = band.direction;
-  j["thickness"] = band.thickness;
-  j["length"] = band.length;
-  j["centre"] = {band.centre_x, band.centre_y};
-  j["captured"] = band.captured;
-  j["particles"] = band.particles;
+  j["index"] = index;
+  auto points = [dimension](const std::vector<double>& flat) {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t k = 0; k + dimension <= flat.size(); k += dimension) {
+      list.push_back(std::vector<double>(flat.begin() + k, flat.begin() + k + dimension));
+    }
+    return list;
+  };
+  j["position_at_onset"] = points(at_onset);
+  j["position_at_end"] = points(at_end);
   return j;
 }
 
 }  // namespace
 
 template <int D>
-LocalisedBand engine_shear_band(const Engine<D>& engine) {
+ShearBand engine_shear_band(const Engine<D>& engine) {
   const auto& particles = engine.particles();
   std::vector<double> x, y, strain;
   for (std::size_t i = 0; i < particles.soil_count; ++i) {
@@ -55,7 +59,7 @@ LocalisedBand engine_shear_band(const Engine<D>& engine) {
     y.push_back(particles.position[i][1]);
     strain.push_back(deviatoric_strain(particles.strain[i]));
   }
-  return measure_localised_band(x, y, strain, engine.settings().spacing);
+  return measure_shear_band(x, y, strain, engine.settings().spacing);
 }
 
 template <int D>
@@ -80,12 +84,27 @@ void LocalisedScene<D>::measure(int k, const Engine<D>& engine, double* row) {
   own[1] = fields.negative_fraction;
   own[2] = fields.total_work;
   own[3] = fields.normalised_work;
+  if (onsets_.size() <= static_cast<std::size_t>(k)) onsets_.resize(k + 1);
+  Onset& onset = onsets_[k];
+  if (onset.index.empty() && fields.negative_fraction > 0.0) {
+    for (std::size_t i = 0; i < fields.determinant.size(); ++i) {
+      if (!(fields.determinant[i] <= 0.0)) continue;
+      onset.index.push_back(static_cast<long>(i));
+      for (int c = 0; c < D; ++c) onset.at_onset.push_back(engine.particles().position[i][c]);
+    }
+  }
   monitor_.mark(engine.particles());
 }
 
 template <int D>
 void LocalisedScene<D>::finish_case(int k, const Engine<D>& engine) {
   scene_.finish_case(k, engine);
+  if (onsets_.size() <= static_cast<std::size_t>(k)) onsets_.resize(k + 1);
+  Onset& onset = onsets_[k];
+  onset.at_end.clear();
+  for (long i : onset.index) {
+    for (int c = 0; c < D; ++c) onset.at_end.push_back(engine.particles().position[i][c]);
+  }
   if constexpr (D == 2) {
     if (bands_.size() <= static_cast<std::size_t>(k)) bands_.resize(k + 1);
     bands_[k] = engine_shear_band(engine);
@@ -115,13 +134,17 @@ nlohmann::json LocalisedScene<D>::summary(LoopResult& result) {
       monitor_.evaluated_particles() > 0.0
           ? 1e6 * monitor_.seconds() / monitor_.evaluated_particles()
           : 0.0;
+  nlohmann::json onsets = nlohmann::json::array();
+  for (const Onset& onset : onsets_)
+    onsets.push_back(onset_json(onset.index, onset.at_onset, onset.at_end, D));
+  localisation["detQ_onset_particles"] = onsets.size() == 1 ? onsets.front() : onsets;
   summary["localisation"] = localisation;
   if constexpr (D == 2) {
     if (bands_.size() == 1) {
-      summary["shear_band"] = band_json(bands_.front());
+      summary["shear_band"] = shear_band_json(bands_.front());
     } else if (!bands_.empty()) {
       summary["shear_band"] = nlohmann::json::array();
-      for (const LocalisedBand& band : bands_) summary["shear_band"].push_back(band_json(band));
+      for (const ShearBand& band : bands_) summary["shear_band"].push_back(shear_band_json(band));
     }
   }
   return summary;
@@ -133,14 +156,12 @@ void LocalisedScene<D>::save(std::ostream& out) const {
   scene_.save(out);
   monitor_.save(out);
   put(out, static_cast<unsigned long long>(bands_.size()));
-  for (const LocalisedBand& band : bands_) {
-    put(out, band.valid);
-    put_string(out, band.reason);
-    for (double value : {band.inclination, band.direction, band.thickness, band.length,
-                         band.centre_x, band.centre_y, band.captured}) {
-      put(out, value);
-    }
-    put(out, static_cast<unsigned long long>(band.particles));
+  for (const ShearBand& band : bands_) save_shear_band(out, band);
+  put(out, static_cast<unsigned long long>(onsets_.size()));
+  for (const Onset& onset : onsets_) {
+    put_vector(out, onset.index);
+    put_vector(out, onset.at_onset);
+    put_vector(out, onset.at_end);
   }
 }
 
@@ -149,23 +170,22 @@ void LocalisedScene<D>::restore(std::istream& in) {
   using namespace binary;
   scene_.restore(in);
   monitor_.restore(in);
-  unsigned long long count = 0, particles = 0;
+  unsigned long long count = 0;
   get(in, count);
   if (count > 1000000) throw InputError("checkpoint: the file is damaged (band count)");
-  bands_.assign(count, LocalisedBand{});
-  for (LocalisedBand& band : bands_) {
-    get(in, band.valid);
-    get_string(in, band.reason);
-    for (double* value : {&band.inclination, &band.direction, &band.thickness, &band.length,
-                          &band.centre_x, &band.centre_y, &band.captured}) {
-      get(in, *value);
-    }
-    get(in, particles);
-    band.particles = particles;
+  bands_.assign(count, ShearBand{});
+  for (ShearBand& band : bands_) restore_shear_band(in, band);
+  get(in, count);
+  if (count > 1000000) throw InputError("checkpoint: the file is damaged (onset count)");
+  onsets_.assign(count, Onset{});
+  for (Onset& onset : onsets_) {
+    get_vector(in, onset.index);
+    get_vector(in, onset.at_onset);
+    get_vector(in, onset.at_end);
   }
 }
 
-template LocalisedBand engine_shear_band<2>(const Engine<2>&);
+template ShearBand engine_shear_band<2>(const Engine<2>&);
 template class LocalisedScene<2>;
 template class LocalisedScene<3>;
 
