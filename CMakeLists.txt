@@ -11,6 +11,14 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# AddressSanitizer and UndefinedBehaviorSanitizer over every target (scripts/sanitize.sh runs
+# the whole suite on such a build); any undefined behaviour stops the program.
+option(SHEARBAND_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SHEARBAND_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
