@@ -19,6 +19,13 @@ if(SHEARBAND_SANITIZE)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer builds (clang only, scripts/fuzz.sh): every target instrumented for coverage and
+# checked by ASan and UBSan; the fuzz targets link with libFuzzer's main.
+option(SHEARBAND_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
+if(SHEARBAND_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
@@ -62,3 +69,4 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(fuzz)

@@ -76,7 +76,7 @@ endforeach()
 # Every folder with sources is a layer (or one of the folders outside them).
 file(GLOB top RELATIVE "${ROOT}" "${ROOT}/*")
 foreach(folder IN LISTS top)
-  if(NOT IS_DIRECTORY "${ROOT}/${folder}" OR folder MATCHES "^(\\.|build|tests|bench|examples|docs|scripts|cmake$)")
+  if(NOT IS_DIRECTORY "${ROOT}/${folder}" OR folder MATCHES "^(\\.|build|tests|bench|fuzz|examples|docs|scripts|cmake$)")
     continue()
   endif()
   file(GLOB_RECURSE sources "${ROOT}/${folder}/*.cpp" "${ROOT}/${folder}/*.hpp")
