@@ -3,8 +3,8 @@
 // model_registry.hpp). Properties, each a finding when it fails:
 // - no exception escapes the update;
 // - a converged update gives a finite stress and finite internal variables;
-// - the rate-independent returns end on or inside the surface: the yield value at most 1e-7 of
-//   the stress scale for return mapping (see make_candidates), 1e-5 for substepping (its drift
+// - the rate-independent returns end on or inside the surface: the yield value at most 1e-10 of
+//   the stress scale for return mapping, 1e-5 for substepping (its drift
 //   correction works to the error tolerance); the thesis' explicit scheme (one forward-Euler step,
 //   no drift correction, Eq 3.54) and the viscoplastic model (whose stress lies outside by its
 //   overstress) are held to the first two properties only;
@@ -50,10 +50,7 @@ std::vector<Candidate> make_candidates() {
       Candidate candidate{registration.name + "/" + scheme, make_model(material, integration), -1.0,
                           first};
       const bool rate_independent = candidate.model->perzyna_parameters() == nullptr;
-      // 1e-7, not round-off: edge returns of mohr-coulomb and suction-mohr-coulomb were found
-      // ending 1.4-2e-8 of the stress outside by yield_value while the update counts the state
-      // as on the surface (docs/robustness.md, Fuzzing: open findings with their reproducers).
-      if (rate_independent && scheme == "return-mapping") candidate.surface_tolerance = 1e-7;
+      if (rate_independent && scheme == "return-mapping") candidate.surface_tolerance = 1e-10;
       if (rate_independent && scheme == "substepping") candidate.surface_tolerance = 1e-5;
       candidates.push_back(std::move(candidate));
     }

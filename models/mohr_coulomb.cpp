@@ -2,6 +2,7 @@
 // call below update). Thesis sections 3.5.3-3.5.4.
 #include "models/mohr_coulomb.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -103,9 +104,16 @@ double MohrCoulomb::yield_value(const MaterialState& state, const StepContext& c
   // Eq 3.54 as 1.5 F(sigma_1, sigma_3) (models/mohr_coulomb_surface.hpp): the same value as the
   // invariant form, without the ill-conditioned acos at the meridians where edge returns land.
   const MohrCoulombStrength strength = strength_at(parameters_at(context), state.internal[0]);
-  const Vector3 principal = spectral_decomposition(state.stress).values;
-  return 1.5 * principal_plane(principal(0), principal(2), std::sin(strength.friction),
-                               strength.cohesion * std::cos(strength.friction));
+  const double sin_friction = std::sin(strength.friction);
+  const double cohesion_cos = strength.cohesion * std::cos(strength.friction);
+  Vector3 principal = spectral_decomposition(state.stress).values;
+  double value = principal_plane(principal(0), principal(2), sin_friction, cohesion_cos);
+  const double scale = std::max({principal.cwiseAbs().maxCoeff(), strength.cohesion, 1e-300});
+  if (std::abs(value) <= kMohrCoulombAmbiguousBand * scale) {
+    principal = spectral_decomposition_accurate(state.stress).values;
+    value = principal_plane(principal(0), principal(2), sin_friction, cohesion_cos);
+  }
+  return 1.5 * value;
 }
 
 Matrix6 MohrCoulomb::continuum_tangent(const MaterialState& state,

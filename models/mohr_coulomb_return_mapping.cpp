@@ -29,8 +29,6 @@ constexpr double kRepeatedGap = 1e-8;
 // (a state the return accepted is never plastic again); far above the round-off of the spectral
 // decomposition (~1e-15 relative).
 constexpr double kYieldTolerance = 10.0 * kNewtonTolerance;
-// Relative yield value within which the closed-form eigenvalues cannot decide (see the update).
-constexpr double kAmbiguousBand = 1e-6;
 
 // The strength in the form the planes use, with derivatives with respect to kappa.
 struct PlaneStrength {
@@ -295,7 +293,7 @@ UpdateReport mohr_coulomb_return_mapping(const MohrCoulombParameters& parameters
   // The closed-form eigensolver loses ~sqrt(round-off) where two principal stresses coincide,
   // which is where edge returns land; near the surface the elastic/plastic decision needs the
   // iterative one, or a state on an edge fed back with a zero increment is returned again.
-  if (std::abs(main_trial) <= kAmbiguousBand * scale) {
+  if (std::abs(main_trial) <= kMohrCoulombAmbiguousBand * scale) {
     spectral = spectral_decomposition_accurate(trial_stress);
     main_trial = main_plane_value(spectral.values);
   }

@@ -62,6 +62,12 @@ MohrCoulombParameters with_suction(const MohrCoulombParameters& parameters, doub
 // dependent.
 void read_suction_parameters(ParameterSource& material, MohrCoulombParameters& parameters);
 
+// Relative main-plane value within which the closed-form eigenvalues cannot decide on which
+// side of the surface a stress lies: they lose ~sqrt(round-off) where two principal stresses
+// coincide, which is where edge returns land (2e-8 of the stress found by fuzzing, docs/
+// robustness.md). Within it the return and the yield value use the iterative decomposition.
+constexpr double kMohrCoulombAmbiguousBand = 1e-6;
+
 // (sigma_a - sigma_b) + (sigma_a + sigma_b) sin(angle) - 2 c cos(angle).
 inline double principal_plane(double major, double minor, double sin_angle, double cohesion_cos) {
   return (major - minor) + (major + minor) * sin_angle - 2.0 * cohesion_cos;
