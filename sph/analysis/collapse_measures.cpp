@@ -78,24 +78,68 @@ std::vector<ProfilePoint> surface_profile(const std::vector<Point>& positions,
   return profile;
 }
 
-CollapseMeasures measure_collapse(const std::vector<Point>& positions, double initial_width,
-                                  const DepositFrame& frame) {
-  check_frame(frame);
+namespace {
+
+// The measures of `deposit` (indices into positions), spreading as frame.direction says.
+CollapseMeasures measures_of(const std::vector<Point>& positions, const std::vector<int>& deposit,
+                             double initial_width, const DepositFrame& frame) {
   CollapseMeasures measures;
-  const std::vector<int> deposit = main_deposit(positions, frame.link_factor * frame.spacing);
+  measures.direction = frame.direction;
   measures.deposit_count = deposit.size();
   measures.ejected_count = positions.size() - deposit.size();
   if (deposit.empty()) return measures;
-  double furthest = -INFINITY;
-  for (int i : deposit) furthest = std::max(furthest, positions[i].x());
-  measures.front = furthest + 0.5 * frame.spacing - frame.wall_x;
+  const double half = 0.5 * frame.spacing;
+  if (frame.direction > 0) {
+    double furthest = -INFINITY;
+    for (int i : deposit) furthest = std::max(furthest, positions[i].x());
+    measures.front = furthest + half - frame.wall_x;
+  } else {
+    double furthest = INFINITY;
+    for (int i : deposit) furthest = std::min(furthest, positions[i].x());
+    measures.front = frame.wall_x - (furthest - half);
+  }
   measures.runout = measures.front - initial_width;
   measures.profile = surface_profile(positions, deposit, frame);
   for (const ProfilePoint& point : measures.profile)
     measures.final_height = std::max(measures.final_height, point.height);
-  const ProfilePoint& nearest = measures.profile.front();
-  if (nearest.x - frame.wall_x < frame.spacing) measures.height_at_wall = nearest.height;
+  const ProfilePoint& nearest =
+      frame.direction > 0 ? measures.profile.front() : measures.profile.back();
+  if (std::abs(nearest.x - frame.wall_x) < frame.spacing) measures.height_at_wall = nearest.height;
   return measures;
+}
+
+}  // namespace
+
+CollapseMeasures measure_collapse(const std::vector<Point>& positions, double initial_width,
+                                  const DepositFrame& frame) {
+  check_frame(frame);
+  const std::vector<int> deposit = main_deposit(positions, frame.link_factor * frame.spacing);
+  return measures_of(positions, deposit, initial_width, frame);
+}
+
+std::pair<double, double> deposit_extent(const std::vector<Point>& positions,
+                                         const DepositFrame& frame) {
+  check_frame(frame);
+  double low = INFINITY, high = -INFINITY;
+  for (int i : main_deposit(positions, frame.link_factor * frame.spacing)) {
+    low = std::min(low, positions[i].x());
+    high = std::max(high, positions[i].x());
+  }
+  const double half = 0.5 * frame.spacing;
+  return {low - half, high + half};
+}
+
+CollapseMeasures measure_spreading(const std::vector<Point>& positions, double low, double high,
+                                   DepositFrame frame) {
+  check_frame(frame);
+  const std::vector<int> deposit = main_deposit(positions, frame.link_factor * frame.spacing);
+  frame.direction = 1;
+  frame.wall_x = low;
+  CollapseMeasures forward = measures_of(positions, deposit, high - low, frame);
+  frame.direction = -1;
+  frame.wall_x = high;
+  CollapseMeasures backward = measures_of(positions, deposit, high - low, frame);
+  return backward.front > forward.front ? backward : forward;
 }
 
 double max_displacement(const std::vector<Point>& displacements) {

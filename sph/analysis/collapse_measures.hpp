@@ -1,6 +1,7 @@
 // Measures of a collapsed soil mass (granular column collapse, slope run-out), from the soil
 // particle positions of a frame. The ground (floor) is y = floor and the back wall x = wall_x;
-// the mass spreads towards +x.
+// the mass spreads from it towards +x (direction +1) or towards -x (direction -1, the mirror
+// image: every length below is then measured from wall_x towards -x).
 //
 // Ejected particles: the deposit is the largest connected cluster of particles linked when
 // closer than link_factor dx (1.5 dx: the diagonal of the lattice is 1.41 dx, so an undisturbed
@@ -13,6 +14,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sph/geometry/polygon.hpp"
@@ -26,6 +28,7 @@ struct DepositFrame {
   double wall_x = 0.0;       // the back wall the column stood against
   double floor = 0.0;        // y of the ground
   double link_factor = 1.5;  // clustering distance in dx
+  int direction = 1;         // +1: spreading towards +x from wall_x; -1: towards -x
 };
 
 // Indices of the largest cluster (ties: the one holding the lowest index), ascending.
@@ -43,11 +46,12 @@ std::vector<ProfilePoint> surface_profile(const std::vector<Point>& positions,
                                           const DepositFrame& frame);
 
 struct CollapseMeasures {
-  double front = 0.0;           // furthest x + dx/2 - wall_x of the deposit
+  double front = 0.0;           // furthest cell edge of the deposit from wall_x
   double runout = 0.0;          // front - initial width (issue 17, DESIGN.md §4 `runout`)
   double final_height = 0.0;    // highest point of the deposit above the floor (`final_height`)
   double height_at_wall = 0.0;  // height of the column next to the wall
   std::size_t deposit_count = 0, ejected_count = 0;
+  int direction = 1;  // the frame's: +1 spreading towards +x, -1 towards -x
   std::vector<ProfilePoint> profile;
 };
 
@@ -56,6 +60,18 @@ struct CollapseMeasures {
 // wall for a < 0.65-1.15); height_at_wall is reported besides.
 CollapseMeasures measure_collapse(const std::vector<Point>& positions, double initial_width,
                                   const DepositFrame& frame);
+
+// The measures of a deposit whose spreading direction is not known beforehand (a general scene,
+// a slope whose toe may face either way): both directions from the initial extent
+// [low, high] (cell edges of the deposit at t = 0), the one whose front advanced further
+// (ties: +x). front is then the distance of the leading edge from the initial trailing edge,
+// runout = front - (high - low).
+CollapseMeasures measure_spreading(const std::vector<Point>& positions, double low, double high,
+                                   DepositFrame frame);
+
+// The initial extent [low, high] of the main deposit along x, at cell edges.
+std::pair<double, double> deposit_extent(const std::vector<Point>& positions,
+                                         const DepositFrame& frame);
 
 // Largest displacement magnitude.
 double max_displacement(const std::vector<Point>& displacements);

@@ -21,11 +21,26 @@
 #include "sph/binary_io.hpp"
 #include "sph/output.hpp"
 #include "sph/run_loop.hpp"
-#include "sph/scenes/column_collapse.hpp"
 #include "sph/scenes/gravity_scene_support.hpp"
 #include "sph/scenes/scene_support.hpp"
 
 namespace shearband::sph {
+
+namespace {
+// The measures of a row, in the order of general_history_columns().
+enum Measure { kKinetic, kPotential, kWork, kControl, kLargest, kFront, kHeight, kMeasures };
+}  // namespace
+
+const std::vector<std::string>& general_history_columns() {
+  static const std::vector<std::string> columns = {"kinetic_energy",
+                                                   "potential_energy",
+                                                   "internal_work",
+                                                   "control_displacement",
+                                                   "max_displacement",
+                                                   "front",
+                                                   "height"};
+  return columns;
+}
 
 void read_general_analysis(Config& config, GeneralSpec& spec, double height) {
   ConfigSection section = config.section("analysis");
@@ -88,10 +103,6 @@ struct Stage {
   bool gates = false;
 };
 
-const std::vector<std::string> kColumns = {"kinetic_energy", "control_displacement",
-                                           "max_displacement", "front"};
-enum Column { kKinetic, kControl, kLargest, kFront };
-
 double soil_mass(const Particles<2>& particles) {
   double mass = 0.0;
   for (std::size_t i = 0; i < particles.soil_count; ++i) mass += particles.mass[i];
@@ -138,7 +149,14 @@ class GeneralScene final : public Scene<2> {
         models_(std::move(models)),
         stages_(std::move(stages)),
         directory_(std::move(directory)),
-        factor_(factor) {}
+        factor_(factor) {
+    for (const std::string& name : spec_.history) {
+      const auto& all = general_history_columns();
+      const auto found = std::find(all.begin(), all.end(), name);
+      if (found == all.end()) throw std::logic_error("general scene: no history column " + name);
+      selected_.push_back(static_cast<int>(found - all.begin()));
+    }
+  }
   std::string name() const override { return spec_.scene; }
   std::string fingerprint() const override {
     std::ostringstream text;
@@ -178,9 +196,8 @@ class GeneralScene final : public Scene<2> {
         spec_.physics.gravity.acceleration, stages_[k].gates);
     auto& particles = domain.particles;
     if (k == 0) {
-      const auto start = deposit(particles);
-      initial_front_ = start.front;
-      initial_profile_ = start.profile;
+      extent_ = analysis::deposit_extent(scenes::soil_positions(particles), frame());
+      initial_profile_ = deposit(particles).profile;
       initial_mass_ = soil_mass(particles);
       control_ = nearest_soil(particles, spec_.control_point);
     } else {
@@ -191,14 +208,22 @@ class GeneralScene final : public Scene<2> {
     return scenes::make_gravity_engine(physics, table_of(models_, spec_), std::move(domain));
   }
   double duration(int k) const override { return stages_[k].duration; }
-  std::vector<std::string> columns() const override { return kColumns; }
+  std::vector<std::string> columns() const override { return spec_.history; }
   void measure(int, const Engine<2>& engine, double* out) override {
     const auto& particles = engine.particles();
-    out[kKinetic] = engine.kinetic_energy();
-    out[kControl] = particles.displacement[control_].norm();
-    out[kLargest] = analysis::max_displacement(
+    const scenes::EnergyBudget energy = scenes::energy_budget(engine);
+    const analysis::CollapseMeasures measures = deposit(particles);
+    double all[kMeasures];
+    all[kKinetic] = energy.kinetic;
+    all[kPotential] = energy.potential;
+    all[kWork] = energy.internal_work;
+    all[kControl] = particles.displacement[control_].norm();
+    all[kLargest] = analysis::max_displacement(
         {particles.displacement.begin(), particles.displacement.begin() + particles.soil_count});
-    out[kFront] = deposit(particles).front;
+    all[kFront] = measures.front;
+    all[kHeight] = measures.final_height;
+    largest_displacement_ = std::max(largest_displacement_, all[kLargest]);
+    for (std::size_t j = 0; j < selected_.size(); ++j) out[j] = all[selected_[j]];
   }
   void after_step(int k, const Engine<2>& engine) override {
     if (k + 1 != cases()) return;
@@ -236,35 +261,51 @@ class GeneralScene final : public Scene<2> {
     write_atomically(directory_ + "/initial_profile.csv", analysis::profile_csv(initial_profile_));
   }
   nlohmann::json summary(LoopResult& result) override {
-    nlohmann::json summary;
+    nlohmann::json summary = spec_.preset_keys;
     summary["analysis"] =
         spec_.analysis == GeneralAnalysis::collapse ? "collapse" : "strength-reduction trial";
     summary["strength_factor"] = factor_;
     summary["control_point"] = {spec_.control_point.x(), spec_.control_point.y()};
-    double largest = 0.0;
-    analysis::FailureMonitor monitor(spec_.criterion);
+    // The rows of the last stage: the free run of a collapse, the whole of a trial.
     const int last = cases() - 1;
+    std::vector<const std::vector<double>*> rows;
     for (const auto& row : result.rows) {
-      largest = std::max(largest, row[2 + kLargest]);
-      if (static_cast<int>(row[0]) != last) continue;
-      monitor.add({row[1], row[2 + kKinetic], row[2 + kControl]});
+      if (static_cast<int>(row[0]) == last) rows.push_back(&row);
     }
-    summary["max_displacement"] = largest;
-    summary["control_displacement"] = result.rows.empty() ? 0.0 : result.rows.back()[2 + kControl];
-    summary["runout"] = measures_.front - initial_front_;
+    summary["max_displacement"] = largest_displacement_;
+    const int control = column(kControl);
+    if (control >= 0 && !rows.empty()) summary["control_displacement"] = (*rows.back())[control];
+    summary["runout"] = measures_.runout;
+    if (spec_.runout_reference > 0.0) {
+      summary["runout_ratio"] = measures_.runout / spec_.runout_reference;  // Delta L / L0
+    }
+    summary["runout_direction"] = measures_.direction > 0 ? "+x" : "-x";
+    summary["front"] = measures_.front;
     summary["final_height"] = measures_.final_height;
+    summary["height_at_wall"] = measures_.height_at_wall;
+    summary["deposit_particles"] = measures_.deposit_count;
+    summary["ejected_particles"] = measures_.ejected_count;
     summary["largest_deviatoric_strain"] = largest_strain_;
     summary["failure_surface"] = "failure_surface.csv";
     summary["band_columns"] = band_.size();
     summary["initial_mass"] = initial_mass_;
     summary["final_mass"] = final_mass_;
+    summary["profile"] = "free_surface_profile.csv";
+    summary["initial_profile"] = "initial_profile.csv";
     summary["materials"] = spec_.materials.size();
+    add_energy_keys(rows, summary);
     nlohmann::json snapshots = nlohmann::json::array();
     for (std::size_t k = 0; k < next_snapshot_; ++k) {
       snapshots.push_back({{"time", spec_.snapshots[k]}, {"file", snapshot_name(k) + ".csv"}});
     }
     if (!spec_.snapshots.empty()) summary["snapshots"] = snapshots;
     if (spec_.analysis == GeneralAnalysis::collapse) return summary;
+    const int kinetic = column(kKinetic);
+    if (kinetic < 0 || control < 0) {
+      throw std::logic_error("strength reduction needs kinetic_energy and control_displacement");
+    }
+    analysis::FailureMonitor monitor(spec_.criterion);
+    for (const auto* row : rows) monitor.add({(*row)[1], (*row)[kinetic], (*row)[control]});
     const analysis::TrialEvidence evidence = monitor.evidence();
     summary["verdict"] = analysis::to_string(monitor.verdict());
     summary["evidence"] = {{"window_kinetic_energy_ratio", evidence.window_kinetic_energy_ratio},
@@ -289,7 +330,9 @@ class GeneralScene final : public Scene<2> {
   }
   void save(std::ostream& out) const override {
     put(out, control_);
-    put(out, initial_front_);
+    put(out, extent_.first);
+    put(out, extent_.second);
+    put(out, largest_displacement_);
     put(out, initial_mass_);
     put(out, next_snapshot_);
     put_vector(out, initial_profile_);
@@ -302,7 +345,9 @@ class GeneralScene final : public Scene<2> {
   }
   void restore(std::istream& in) override {
     get(in, control_);
-    get(in, initial_front_);
+    get(in, extent_.first);
+    get(in, extent_.second);
+    get(in, largest_displacement_);
     get(in, initial_mass_);
     get(in, next_snapshot_);
     get_vector(in, initial_profile_);
@@ -335,25 +380,74 @@ class GeneralScene final : public Scene<2> {
       particles.strain[i] = carried_strain_[i];
     }
   }
-  // The front is the furthest cell edge of the main deposit from x = 0, heights are above y = 0.
-  analysis::CollapseMeasures deposit(const Particles<2>& particles) const {
+  analysis::DepositFrame frame() const {
     analysis::DepositFrame frame;
     frame.spacing = spec_.physics.spacing;
-    return analysis::measure_collapse(scenes::soil_positions(particles), 0.0, frame);
+    return frame;
+  }
+  // The main deposit spreading from its extent at t = 0 towards +x or -x, whichever edge has
+  // advanced further; heights are above y = 0.
+  analysis::CollapseMeasures deposit(const Particles<2>& particles) const {
+    return analysis::measure_spreading(scenes::soil_positions(particles), extent_.first,
+                                       extent_.second, frame());
+  }
+  // The position of a measure in the rows (after case and time), -1 when it is not written.
+  int column(Measure measure) const {
+    const auto found = std::find(selected_.begin(), selected_.end(), static_cast<int>(measure));
+    return found == selected_.end() ? -1 : static_cast<int>(found - selected_.begin()) + 2;
+  }
+  // Without damping, kinetic + potential + stress work can only fall; its largest rise above
+  // the start of the last stage and the final kinetic energy over its peak say whether the run
+  // is sound and over.
+  void add_energy_keys(const std::vector<const std::vector<double>*>& rows,
+                       nlohmann::json& summary) const {
+    const int kinetic = column(kKinetic), potential = column(kPotential), work = column(kWork);
+    if (kinetic < 0 || potential < 0 || work < 0) return;
+    double rise = 0.0, peak_kinetic = 0.0;
+    if (!rows.empty()) {
+      const auto total = [&](const std::vector<double>& row) {
+        return row[kinetic] + row[potential] + row[work];
+      };
+      const double start = total(*rows.front());
+      for (const auto* row : rows) {
+        rise = std::max(rise, total(*row) - start);
+        peak_kinetic = std::max(peak_kinetic, (*row)[kinetic]);
+      }
+      summary["released_potential_energy"] = (*rows.front())[potential] - (*rows.back())[potential];
+      summary["final_kinetic_ratio"] =
+          peak_kinetic > 0 ? (*rows.back())[kinetic] / peak_kinetic : 0.0;
+    }
+    summary["energy_rise"] = rise;
   }
   void write_snapshot(std::size_t k, const Engine<2>& engine) const {
     write_atomically(directory_ + "/" + snapshot_name(k) + ".csv",
                      snapshot_csv(engine.particles()));
   }
   std::string profile_script(const std::string& directory) const {
+    // The whole container in x (walls and soil), the soil's top with room above it in y; each
+    // profile point is the top of a column of cells dx wide, drawn centred (histeps).
+    Eigen::AlignedBox2d box = soil_box();
+    for (const auto& wall : spec_.domain.walls)
+      for (const auto& p : wall.points) box.extend(Eigen::Vector2d(p.x(), box.min().y()));
+    const double top = box.max().y();
     std::ostringstream script;
     script << "set datafile separator ','\nset grid\nset key below\n"
            << "set xlabel 'x (m)'\nset ylabel 'y (m)'\n"
+           << "set xrange [" << box.min().x() << ":" << box.max().x() << "]\n"
+           << "set yrange [" << std::min(0.0, box.min().y()) << ":" << 1.15 * top << "]\n"
            << "set title '" << spec_.scene << ": initial and final free surface, failure surface"
-           << (factor_ != 1.0 ? " (F = " + std::to_string(factor_) + ")" : std::string()) << "'\n"
-           << "plot '" << directory << "/initial_profile.csv' using 1:2 with steps lw 2 dt 2 "
+           << (factor_ != 1.0 ? " (F = " + std::to_string(factor_) + ")" : std::string())
+           << ", dx = " << spec_.physics.spacing << " m'\n";
+    const FrontReference& reference = spec_.front_reference;
+    if (reference.high > reference.low) {
+      script << "set object 1 rect from " << reference.low << ",0 to " << reference.high << ","
+             << 0.04 * top << " fc rgb '#888888' fs solid 0.5 noborder\n"
+             << "set label 1 '" << reference.label << "' at " << reference.low << "," << 0.08 * top
+             << "\n";
+    }
+    script << "plot '" << directory << "/initial_profile.csv' using 1:2 with histeps lw 2 dt 2 "
            << "lc rgb 'black' title 'initial free surface', '" << directory
-           << "/free_surface_profile.csv' using 1:2 with steps lw 2 lc rgb '#c0392b' "
+           << "/free_surface_profile.csv' using 1:2 with histeps lw 2 lc rgb '#c0392b' "
            << "title 'final free surface', '" << directory
            << "/failure_surface.csv' using 1:2 with linespoints pt 7 ps 0.6 lc rgb '#2471a3' "
               "title 'failure surface (band centre)'\n";
@@ -403,7 +497,9 @@ class GeneralScene final : public Scene<2> {
   analysis::CollapseMeasures measures_;
   std::vector<analysis::ProfilePoint> initial_profile_;
   double largest_strain_ = 0.0;
-  double initial_front_ = 0.0;  // of the lattice at t = 0: runout = front - initial_front_
+  std::pair<double, double> extent_{0.0, 0.0};  // of the main deposit at t = 0, cell edges
+  double largest_displacement_ = 0.0;           // over every row so far
+  std::vector<int> selected_;                   // measures written, in history order
   double initial_mass_ = 0.0, final_mass_ = 0.0;
 };
 

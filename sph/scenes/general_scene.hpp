@@ -4,8 +4,9 @@
 // gravity loading from zero, and one of two analyses:
 // - collapse: a damped stage (`settle_duration`, thesis Eqs 3.16-3.18 with the velocity form of
 //   Eq 4.9) that brings the start to equilibrium under gravity, gates in place, then the free
-//   run of `duration` without damping or gates: run-out, final profile, largest displacement,
-//   failure surface, snapshots of the deviatoric strain and displacement;
+//   run of `duration` without damping or gates: run-out (towards +x or -x, whichever way the
+//   deposit spreads), final profile, largest displacement, failure surface, the energy budget of
+//   the free run, snapshots of the deviatoric strain and displacement;
 // - strength-reduction: trials of every region's c and tan(phi) divided by F
 //   (analysis/strength_reduction.hpp), each a damped run judged by the FailureMonitor of
 //   analysis/failure_criterion.hpp; the factor of safety is bracketed and bisected
@@ -34,6 +35,15 @@ struct GeneralMaterial {
   double density = 0.0;
 };
 
+// The history.csv columns the general scene can write, by name.
+const std::vector<std::string>& general_history_columns();
+
+// A band of published front positions drawn on the profile figure (the column's channel laws).
+struct FrontReference {
+  double low = 0.0, high = 0.0;  // x of the front (m); low = high: none
+  std::string label;
+};
+
 struct GeneralSpec {
   std::string scene = "general";  // the scene name the run reports ("slope" for the preset)
   std::string description;        // what the fingerprint adds (the preset's geometry keys)
@@ -53,6 +63,15 @@ struct GeneralSpec {
   geometry::Point control_point = geometry::Point::Zero();
   // Times (s, of the free run in a collapse, of each trial otherwise) of the snapshots.
   std::vector<double> snapshots;
+  // history.csv columns, a selection of general_history_columns() in the order given (a preset
+  // keeps the columns it always wrote); strength reduction needs kinetic_energy and
+  // control_displacement, the energy keys of the summary the three energies.
+  std::vector<std::string> history = general_history_columns();
+  // Keys a preset adds to summary.json as they are (its geometry), and the length `runout` is
+  // divided by for `runout_ratio` (Delta L / L0 of a column; 0: not reported).
+  nlohmann::json preset_keys = nlohmann::json::object();
+  double runout_reference = 0.0;
+  FrontReference front_reference;
 };
 
 // The [analysis] keys the general scene and its presets share (spec.physics read before);

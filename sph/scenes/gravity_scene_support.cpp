@@ -24,4 +24,8 @@ EnergyBudget energy_budget(const Engine<2>& engine) {
   return budget;
 }
 
+std::vector<geometry::Point> soil_positions(const Particles<2>& particles) {
+  return {particles.position.begin(), particles.position.begin() + particles.soil_count};
+}
+
 }  // namespace shearband::sph::scenes

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "sph/engine.hpp"
 #include "sph/scenes/soil_domain.hpp"
@@ -30,5 +31,8 @@ struct EnergyBudget {
   double total() const { return kinetic + potential + internal_work; }
 };
 EnergyBudget energy_budget(const Engine<2>& engine);
+
+// The positions of the soil particles (the first soil_count).
+std::vector<geometry::Point> soil_positions(const Particles<2>& particles);
 
 }  // namespace shearband::sph::scenes

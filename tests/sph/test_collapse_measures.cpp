@@ -103,3 +103,38 @@ TEST_CASE("failure surface follows a circular band in the strain field") {
   CHECK(failure_surface_csv(band).rfind("x,y,y_low,y_high,count\n", 0) == 0);
   CHECK_THROWS_AS(failure_surface(positions, {1.0}, 0.5, dx, 0.0), InputError);
 }
+
+TEST_CASE("a deposit spreading towards -x measures as its mirror image towards +x") {
+  // The wedge of the test above, and its mirror image x -> 0.5 - x: the spreading measure from
+  // the initial extent [0, 0.2] (mirrored [0.3, 0.5]) must find +x and -x and the same lengths.
+  const double dx = 0.0025, mirror = 0.5;
+  const auto forward =
+      lattice_fill(geometry::Polygon{{{0, 0}, {0.3, 0}, {0.1, 0.1}, {0, 0.1}}, 0}, dx);
+  std::vector<Point> backward;
+  for (const Point& p : forward) backward.emplace_back(mirror - p.x(), p.y());
+  const CollapseMeasures plus = measure_spreading(forward, 0.0, 0.2, DepositFrame{dx});
+  const CollapseMeasures minus =
+      measure_spreading(backward, mirror - 0.2, mirror, DepositFrame{dx});
+  CHECK(plus.direction == 1);
+  CHECK(minus.direction == -1);
+  // The wedge's lowest row ends dx/2 short of the face's foot at 0.3 (test above).
+  CHECK(std::abs(plus.front - (0.3 - dx)) <= 0.5 * dx + 1e-12);
+  CHECK_THAT(minus.front, WithinAbs(plus.front, 1e-12));
+  CHECK_THAT(minus.runout, WithinAbs(plus.front - 0.2, 1e-12));
+  CHECK_THAT(minus.final_height, WithinAbs(0.1, 1e-12));
+  CHECK_THAT(minus.height_at_wall, WithinAbs(0.1, 1e-12));
+  REQUIRE(minus.profile.size() == plus.profile.size());
+  for (std::size_t i = 0; i < plus.profile.size(); ++i) {
+    const ProfilePoint& mirrored = minus.profile[minus.profile.size() - 1 - i];
+    CHECK_THAT(mirrored.x, WithinAbs(mirror - plus.profile[i].x, 1e-12));
+    CHECK_THAT(mirrored.height, WithinAbs(plus.profile[i].height, 1e-12));
+  }
+  // The extent at t = 0 of the undeformed column is its polygon, at cell edges.
+  const auto column = lattice_fill(geometry::column_polygon({0.2, 0.1, 0.5, 0.15}), dx);
+  const auto [low, high] = deposit_extent(column, DepositFrame{dx});
+  CHECK_THAT(low, WithinAbs(0.0, 1e-12));
+  CHECK_THAT(high, WithinAbs(0.2, 1e-12));
+  const CollapseMeasures still = measure_spreading(column, low, high, DepositFrame{dx});
+  CHECK(still.direction == 1);  // no advance either way: +x
+  CHECK_THAT(still.runout, WithinAbs(0.0, 1e-12));
+}

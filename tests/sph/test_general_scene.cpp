@@ -4,6 +4,7 @@
 // preset and its general description the same deposit, mass conservation against the polygon
 // areas, a CSV soil, snapshots, a stopped run with two materials resumed bit for bit, and the
 // catalogue of bad input refused before any work.
+#include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -266,24 +267,21 @@ plots = false
   CHECK(general["max_displacement"].get<double>() == preset["max_displacement"].get<double>());
 }
 
-TEST_CASE("general scene: the column's description gives the column-collapse preset's deposit") {
-  // The Bui et al. (2008) column of examples/sph/column-collapse.toml at 10 mm: the column
-  // behind a gate gone at t = 0 (no damped stage), floor with friction tan(phi).
-  const std::string example =
-      std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/column-collapse.toml";
-  sph::RunOptions options;
-  options.directory = output_folder("general_column_preset");
-  std::filesystem::remove_all(options.directory);
-  const nlohmann::json preset = run_file(
-      example,
-      {"sph.spacing=0.01", "loading.duration=0.3", "output.frames=0", "output.plots=false"},
-      options);
+namespace {
+// The Bui et al. (2008) column of examples/sph/column-collapse.toml at 10 mm as a general
+// description: the column behind a gate gone at t = 0 (no damped stage), floor with friction
+// tan(phi), free-slip back and end walls; mirrored, the column stands at the right end of the
+// tank (x in [0.4, 0.6], back wall x = 0.6) and is released towards -x.
+std::string general_column(bool mirrored) {
+  const auto x = [&](double value) { return number(mirrored ? 0.6 - value : value); };
   const std::string mu = number(std::tan(19.8 * kRadiansPerDegree));
-  const std::string text = R"(
+  return R"(
 [scene]
 type = "general"
 [[region]]
-polygon = [[0, 0], [0.2, 0], [0.2, 0.1], [0, 0.1], [0, 0]]
+polygon = [[)" +
+         x(0) + R"(, 0], [)" + x(0.2) + R"(, 0], [)" + x(0.2) + R"(, 0.1], [)" + x(0) +
+         R"(, 0.1], [)" + x(0) + R"(, 0]]
 [region.material]
 model = "mohr-coulomb"
 E = 0.84e6
@@ -294,20 +292,25 @@ dilation_angle = 0.0
 density = 2650.0
 [[wall]]
 name = "floor"
-points = [[0, 0], [0.6, 0]]
+points = [[)" +
+         x(0) + R"(, 0], [)" + x(0.6) + R"(, 0]]
 type = "frictional"
-friction = )" + mu + R"(
+friction = )" +
+         mu + R"(
 [[wall]]
 name = "back"
-points = [[0, 0.15], [0, 0]]
+points = [[)" +
+         x(0) + R"(, 0.15], [)" + x(0) + R"(, 0]]
 type = "free-slip"
 [[wall]]
 name = "end"
-points = [[0.6, 0], [0.6, 0.15]]
+points = [[)" +
+         x(0.6) + R"(, 0], [)" + x(0.6) + R"(, 0.15]]
 type = "free-slip"
 [[wall]]
 name = "gate"
-points = [[0.2, 0], [0.2, 0.1]]
+points = [[)" +
+         x(0.2) + R"(, 0], [)" + x(0.2) + R"(, 0.1]]
 type = "free-slip"
 gate = true
 [sph]
@@ -326,13 +329,87 @@ duration = 0.3
 frames = 0
 plots = false
 )";
-  const nlohmann::json general = run(text, "general_column");
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream row(line);
+  for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+  return fields;
+}
+
+// The named columns of a history.csv text, header included, as CSV text.
+std::string picked_columns(const std::string& history, const std::vector<std::string>& names) {
+  std::istringstream in(history);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split(line);
+  std::vector<std::size_t> picked;
+  for (const std::string& name : names) {
+    const auto found = std::find(header.begin(), header.end(), name);
+    REQUIRE(found != header.end());
+    picked.push_back(static_cast<std::size_t>(found - header.begin()));
+  }
+  std::string text;
+  for (std::vector<std::string> fields = header; !fields.empty();) {
+    for (std::size_t k = 0; k < picked.size(); ++k) text += (k ? "," : "") + fields[picked[k]];
+    text += '\n';
+    fields = std::getline(in, line) ? split(line) : std::vector<std::string>{};
+  }
+  return text;
+}
+}  // namespace
+
+TEST_CASE("general scene: the column's description gives the column-collapse preset's run") {
+  // The preset builds this description from its [geometry], [floor] and [loading] keys and runs
+  // it through the same path: the same steps, deposit and, column for column, history.
+  const std::string example =
+      std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/column-collapse.toml";
+  sph::RunOptions options;
+  options.directory = output_folder("general_column_preset");
+  std::filesystem::remove_all(options.directory);
+  const nlohmann::json preset = run_file(
+      example,
+      {"sph.spacing=0.01", "loading.duration=0.3", "output.frames=0", "output.plots=false"},
+      options);
+  const nlohmann::json general = run(general_column(false), "general_column");
   CHECK(general["status"] == "finished");
   CHECK(general["steps"] == preset["steps"]);
-  CHECK(general["runout"].get<double>() == Approx(preset["runout"].get<double>()).margin(1e-12));
-  CHECK(general["final_height"].get<double>() == preset["final_height"].get<double>());
-  CHECK(general["max_displacement"].get<double>() == preset["max_displacement"].get<double>());
-  CHECK(general["final_mass"].get<double>() == preset["final_mass"].get<double>());
+  for (const char* key : {"runout", "front", "final_height", "height_at_wall", "max_displacement",
+                          "final_mass", "energy_rise", "released_potential_energy"}) {
+    INFO(key);
+    CHECK(general[key].get<double>() == preset[key].get<double>());
+  }
+  CHECK(preset["runout_ratio"].get<double>() == preset["runout"].get<double>() / 0.2);
+  const std::vector<std::string> columns = {"time",          "kinetic_energy", "potential_energy",
+                                            "internal_work", "front",          "height"};
+  const std::string preset_history = contents(options.directory + "/history.csv");
+  CHECK(picked_columns(preset_history, columns) == preset_history);
+  CHECK(picked_columns(contents(output_folder("general_column") + "/history.csv"), columns) ==
+        preset_history);
+  CHECK(contents(output_folder("general_column") + "/free_surface_profile.csv") ==
+        contents(options.directory + "/free_surface_profile.csv"));
+}
+
+TEST_CASE("general scene: a column released towards -x runs out as far as its mirror image") {
+  // The same column mirrored about x = 0.3: the front is measured in the direction the deposit
+  // spreads (analysis/collapse_measures.hpp measure_spreading), so the run-out, heights and
+  // profile are the +x column's.
+  const nlohmann::json plus = run(general_column(false), "general_column_plus");
+  const nlohmann::json minus = run(general_column(true), "general_column_minus");
+  REQUIRE(plus["status"] == "finished");
+  REQUIRE(minus["status"] == "finished");
+  CHECK(plus["runout_direction"] == "+x");
+  CHECK(minus["runout_direction"] == "-x");
+  const double dx = 0.01;
+  INFO("runout +x " << plus["runout"] << ", -x " << minus["runout"]);
+  CHECK(plus["runout"].get<double>() > 0.25 * 0.2);
+  CHECK(minus["steps"] == plus["steps"]);
+  for (const char* key :
+       {"runout", "front", "final_height", "height_at_wall", "max_displacement"}) {
+    INFO(key);
+    CHECK(minus[key].get<double>() == Approx(plus[key].get<double>()).margin(1e-9 * dx));
+  }
 }
 
 TEST_CASE("general scene: a stopped two-material run resumes bit for bit") {

@@ -3,13 +3,14 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
 #include "config/config.hpp"
 #include "models/model_factory.hpp"
+#include "scene_test_support.hpp"
 #include "sph/analysis/geostatic_stress.hpp"
-#include "sph/scenes/column_collapse.hpp"
 #include "sph/scenes/gravity_scene_support.hpp"
 
 using namespace shearband;
@@ -133,52 +134,48 @@ TEST_CASE("geostatic column: damped gravity loading from zero stress reaches rho
 }
 
 namespace {
-constexpr const char* kBuiMaterial =
-    "[material]\nmodel = \"mohr-coulomb\"\nE = 0.84e6\nnu = 0.3\ncohesion = 0.0\n"
-    "friction_angle = 19.8\ndilation_angle = 0.0\n";
+const std::string kColumnExample =
+    std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/column-collapse.toml";
+
+// The column-collapse scene of the example (Bui et al. 2008 material: phi = 19.8 deg, c = 0,
+// rho = 2650 kg/m3, E = 0.84 MPa, nu = 0.3; floor friction tan(phi), K0 = nu / (1 - nu), plain
+// SPH gradients: with the kernel correction a particle at the toe, two rows above the floor, is
+// shot out, docs/slopes.md) with `overrides`, into a folder of its own.
+nlohmann::json collapse(const std::string& name, std::vector<std::string> overrides) {
+  sph::RunOptions options;
+  options.directory = testing::output_folder(name);
+  std::filesystem::remove_all(options.directory);
+  overrides.insert(overrides.end(), {"output.frames=0", "output.plots=false"});
+  return testing::run_file(kColumnExample, overrides, options);
 }
+}  // namespace
 
 TEST_CASE("column collapse at coarse resolution: mass, energy and the deposit of a = 0.5") {
-  // Bui et al. (2008) column (0.2 m x 0.1 m, phi = 19.8 deg, c = 0, rho = 2650 kg/m3) at
-  // dx = 10 mm (200 particles), released at its K0 = nu / (1 - nu) stress onto a floor of
-  // friction coefficient tan(phi). Plain SPH gradients: with the kernel correction (even with its
-  // conditioning guard) a particle at the toe, two rows above the floor, is shot out at
-  // t = 0.13-0.15 s (docs/slopes.md).
-  const double density = 2650.0, dx = 0.01;
-  const auto model = model_from(kBuiMaterial);
-  PhysicsSettings physics = gravity_settings(dx, density);
-  physics.kernel_correction.enabled = false;
-  scenes::ColumnCollapseSettings settings;
-  settings.geometry = scenes::bui_column();
-  settings.earth_pressure_coefficient = analysis::elastic_earth_pressure_coefficient(0.3);
-  settings.floor = WallMode::frictional;
-  settings.floor_friction = std::tan(19.8 * std::acos(-1.0) / 180.0);
-  settings.duration = 0.6;
-  const auto result = scenes::run_column_collapse(physics, *model, settings);
+  // The Bui et al. (2008) column (0.2 m x 0.1 m) at dx = 10 mm (200 particles), 0.6 s.
+  const double density = 2650.0, dx = 0.01, width = 0.2;
+  const nlohmann::json result =
+      collapse("gravity_column_low", {"sph.spacing=0.01", "loading.duration=0.6"});
+  REQUIRE(result["status"] == "finished");
   // Mass: every particle stays soil and keeps its mass; the lattice fills the column exactly.
-  CHECK(result.final_mass == Approx(density * 0.2 * 0.1).epsilon(1e-12));
-  CHECK(result.initial_mass == result.final_mass);
-  CHECK(result.measures.deposit_count + result.measures.ejected_count == result.particles);
+  CHECK(result["final_mass"].get<double>() == Approx(density * 0.2 * 0.1).epsilon(1e-12));
+  CHECK(result["initial_mass"] == result["final_mass"]);
+  CHECK(result["deposit_particles"].get<long>() + result["ejected_particles"].get<long>() == 200);
   // Energy: kinetic + potential + stress work can only fall (no damping; viscosity, plastic
   // flow and the floor dissipate); allow 0.1 % of the potential energy released.
-  const auto& samples = result.samples;
-  const double released = samples.front().energy.potential - samples.back().energy.potential;
+  const double released = result["released_potential_energy"].get<double>();
+  const double runout = result["runout"].get<double>();
+  INFO("energy rise " << result["energy_rise"] << " J/m of " << released << " released; runout "
+                      << runout << ", final height " << result["final_height"]);
   CHECK(released > 0.0);
-  double rise = 0.0, peak_kinetic = 0.0;
-  for (const auto& sample : samples) {
-    rise = std::max(rise, sample.energy.total() - samples.front().energy.total());
-    peak_kinetic = std::max(peak_kinetic, sample.energy.kinetic);
-  }
-  INFO("energy rise " << rise << " J/m of " << released << " released; runout "
-                      << result.measures.runout << ", final height "
-                      << result.measures.final_height);
-  CHECK(rise < 1e-3 * released);
-  // The deposit: at rest, spread beyond the gate, and for a = 0.5 < 0.65 its top still at the
-  // initial height (Nguyen, Bui & Fukagawa; Lube et al. 2005: H_f = H0 below a = 0.65-1.15).
-  CHECK(samples.back().energy.kinetic < 0.01 * peak_kinetic);
-  CHECK(result.measures.runout > 0.25 * settings.geometry.width);
-  CHECK(result.measures.runout < 2.0 * settings.geometry.width);
-  CHECK(result.measures.final_height == Approx(0.1).margin(dx));
+  CHECK(result["energy_rise"].get<double>() < 1e-3 * released);
+  // The deposit: at rest, spread beyond the gate towards +x, and for a = 0.5 < 0.65 its top
+  // still at the initial height (Nguyen, Bui & Fukagawa; Lube et al. 2005: H_f = H0 below
+  // a = 0.65-1.15).
+  CHECK(result["final_kinetic_ratio"].get<double>() < 0.01);
+  CHECK(result["runout_direction"] == "+x");
+  CHECK(runout > 0.25 * width);
+  CHECK(runout < 2.0 * width);
+  CHECK(result["final_height"].get<double>() == Approx(0.1).margin(dx));
 }
 
 TEST_CASE("column collapse at coarse resolution: a taller column runs further and loses its top") {
@@ -188,71 +185,27 @@ TEST_CASE("column collapse at coarse resolution: a taller column runs further an
   // above, 4.0 times the a = 0.5 value at a = 2 in the channel; Lajeunesse et al. 2005: 1.8 a)
   // and the top of a column above a = 1.15 collapse (Lube: H_f / L0 = a^0.4, H_f / H0 = 0.66 at
   // a = 2; Nguyen, Bui & Fukagawa: H0 / H_f = 1.42 a^(2/3), 0.44 at a = 2).
-  const double density = 2650.0, dx = 0.01;
-  const auto model = model_from(kBuiMaterial);
-  PhysicsSettings physics = gravity_settings(dx, density);
-  physics.kernel_correction.enabled = false;
-  const auto collapse = [&](double width, double height) {
-    scenes::ColumnCollapseSettings settings;
-    settings.geometry.width = width;
-    settings.geometry.height = height;
-    settings.geometry.tank_length = 1.0;
-    settings.geometry.tank_height = 1.2 * height;
-    settings.earth_pressure_coefficient = analysis::elastic_earth_pressure_coefficient(0.3);
-    settings.floor = WallMode::frictional;
-    settings.floor_friction = std::tan(19.8 * std::acos(-1.0) / 180.0);
-    settings.duration = 0.8;
-    return scenes::run_column_collapse(physics, *model, settings);
+  const double dx = 0.01;
+  const auto column = [&](const std::string& name, double width, double height) {
+    return collapse(name, {"sph.spacing=0.01", "loading.duration=0.8",
+                           "geometry.width=" + std::to_string(width),
+                           "geometry.height=" + std::to_string(height), "geometry.tank_length=1.0",
+                           "geometry.tank_height=" + std::to_string(1.2 * height)});
   };
-  const auto low = collapse(0.2, 0.1), tall = collapse(0.1, 0.2);
-  const double low_ratio = low.measures.runout / 0.2, tall_ratio = tall.measures.runout / 0.1;
+  const nlohmann::json low = column("gravity_column_a05", 0.2, 0.1);
+  const nlohmann::json tall = column("gravity_column_a2", 0.1, 0.2);
+  REQUIRE(low["status"] == "finished");
+  REQUIRE(tall["status"] == "finished");
+  const double low_ratio = low["runout_ratio"].get<double>();
+  const double tall_ratio = tall["runout_ratio"].get<double>();
+  const double tall_height = tall["final_height"].get<double>();
   INFO("Delta L / L0: a = 0.5 " << low_ratio << ", a = 2 " << tall_ratio << "; H_f / H0 at a = 2 "
-                                << tall.measures.final_height / 0.2);
+                                << tall_height / 0.2);
   CHECK(tall_ratio > 2.0 * low_ratio);
-  CHECK(tall.measures.final_height < 0.8 * 0.2);
-  CHECK(tall.measures.final_height > 0.3 * 0.2);
-  CHECK(low.measures.final_height == Approx(0.1).margin(dx));
+  CHECK(tall_height < 0.8 * 0.2);
+  CHECK(tall_height > 0.3 * 0.2);
+  CHECK(low["final_height"].get<double>() == Approx(0.1).margin(dx));
   // Energy: no growth in the violent collapse either (0.1 % of the potential energy released).
-  const auto& samples = tall.samples;
-  const double released = samples.front().energy.potential - samples.back().energy.potential;
-  double rise = 0.0;
-  for (const auto& sample : samples) {
-    rise = std::max(rise, sample.energy.total() - samples.front().energy.total());
-  }
-  CHECK(rise < 1e-3 * released);
-  CHECK(tall.final_mass == tall.initial_mass);
-}
-
-// The a = 0.5 column of Bui et al. (2008) at a finer spacing (DX in mm, default 5), with the
-// profile written to column-profile-<dx>.csv: a validation run, not part of ctest
-// (scripts/column-collapse-validation.sh).
-TEST_CASE("column collapse validation run", "[.validation]") {
-  const double density = 2650.0;
-  const double dx = (std::getenv("DX") ? std::atof(std::getenv("DX")) : 5.0) * 1e-3;
-  const auto model = model_from(kBuiMaterial);
-  PhysicsSettings physics = gravity_settings(dx, density);
-  physics.kernel_correction.enabled = false;
-  scenes::ColumnCollapseSettings settings;
-  settings.geometry = scenes::bui_column();
-  settings.earth_pressure_coefficient = analysis::elastic_earth_pressure_coefficient(0.3);
-  settings.floor = WallMode::frictional;
-  settings.floor_friction = std::tan(19.8 * std::acos(-1.0) / 180.0);
-  settings.duration = std::getenv("DURATION") ? std::atof(std::getenv("DURATION")) : 1.0;
-  const auto result = scenes::run_column_collapse(physics, *model, settings);
-  const std::string suffix = std::to_string(static_cast<int>(std::lround(dx * 1e4)));
-  std::ofstream(std::string("column-profile-") + suffix + ".csv")
-      << analysis::profile_csv(result.measures.profile);
-  std::ofstream(std::string("column-initial-profile-") + suffix + ".csv")
-      << analysis::profile_csv(result.initial_profile);
-  std::ofstream energy(std::string("column-energy-") + suffix + ".csv");
-  energy << "time,kinetic,potential,internal_work,front,height\n";
-  for (const auto& sample : result.samples) {
-    energy << sample.time << "," << sample.energy.kinetic << "," << sample.energy.potential << ","
-           << sample.energy.internal_work << "," << sample.front << "," << sample.height << "\n";
-  }
-  WARN("dx " << dx << " particles " << result.particles << " steps " << result.steps << " runout "
-             << result.measures.runout << " final_height " << result.measures.final_height
-             << " height_at_wall " << result.measures.height_at_wall << " ejected "
-             << result.measures.ejected_count << " final kinetic "
-             << result.samples.back().energy.kinetic);
+  CHECK(tall["energy_rise"].get<double>() < 1e-3 * tall["released_potential_energy"].get<double>());
+  CHECK(tall["final_mass"] == tall["initial_mass"]);
 }
