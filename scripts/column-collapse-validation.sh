@@ -7,14 +7,16 @@
 #                            figure of the final free surfaces over the initial column
 #                            (docs/figures/column-collapse-profile.png)
 #   sweep [dx-mm]            aspect ratios a = 0.5 1 2 3 4 on a column of width L0 = 0.1 m (default
-#                            dx = 5 mm, L0/20): table of Delta L / L0 and H_f / L0, figure against
-#                            the published laws (docs/figures/column-collapse-aspect-ratio.png)
+#                            dx = 5 mm, L0/20): rows of Delta L / L0 and H_f / L0 added to the
+#                            table (rows of other spacings are kept), figure against the published
+#                            laws, one series per spacing (docs/figures/column-collapse-aspect-ratio.png)
+#   sweep-figure             the figure again from the table, without running
 #   bench [repeats]          the Bui column at dx = 1 mm (20,000 soil particles) for 4 ms of model
 #                            time (about 340 steps) with 1 and with 2 OpenMP threads, `repeats`
 #                            runs each (default 3): median wall time per step and the time a 1 s
 #                            collapse would take
 #
-# Usage: scripts/column-collapse-validation.sh [build-dir] {convergence|sweep|bench} [args]
+# Usage: scripts/column-collapse-validation.sh [build-dir] {convergence|sweep|sweep-figure|bench} [args]
 # ASPECT_RATIOS="0.5 1 2" picks the sweep's columns (default 0.5 1 2 3 4).
 # SETS="key=value ..." adds --set assignments to every run (e.g. SETS="sph.alpha=0.05");
 # OUT=dir keeps the runs there (default a temporary folder); FIGURES=dir (default docs/figures).
@@ -83,7 +85,8 @@ sweep() {
   local dx=${1:-5}
   local width=0.1
   local table="$figures/column-collapse-aspect-ratio.csv"
-  echo "a,dx_mm,width_m,height_m,runout_ratio,final_height_ratio,height_at_wall_ratio,ejected,final_kinetic_ratio,duration_s" >"$table"
+  local header="a,dx_mm,width_m,height_m,runout_ratio,final_height_ratio,height_at_wall_ratio,ejected,final_kinetic_ratio,duration_s"
+  local rows=()
   for a in ${ASPECT_RATIOS:-0.5 1 2 3 4}; do
     local height duration tank name="a$a-dx$dx"
     height=$(python3 -c "print($a*$width)")
@@ -94,15 +97,48 @@ sweep() {
     run "$name" "sph.spacing=$(python3 -c "print($dx/1000)")" "geometry.width=$width" \
       "geometry.height=$height" "geometry.tank_length=$tank" \
       "geometry.tank_height=$(python3 -c "print(1.2*$height)")" "loading.duration=$duration"
-    echo "$a,$dx,$width,$height,$(field "$name" runout_ratio),$(python3 -c "print($(field "$name" final_height)/$width)"),$(python3 -c "print($(field "$name" height_at_wall)/$width)"),$(field "$name" ejected_particles),$(field "$name" final_kinetic_ratio),$duration" >>"$table"
+    rows+=("$a,$dx,$width,$height,$(field "$name" runout_ratio),$(python3 -c "print($(field "$name" final_height)/$width)"),$(python3 -c "print($(field "$name" height_at_wall)/$width)"),$(field "$name" ejected_particles),$(field "$name" final_kinetic_ratio),$duration")
   done
+  # The table keeps the rows of other (a, dx) pairs, so columns too slow at one spacing can be
+  # run at another and drawn beside them.
+  python3 - "$table" "$header" "${rows[@]}" <<'PYTHON'
+import sys
+path, header, new = sys.argv[1], sys.argv[2], sys.argv[3:]
+key = lambda row: tuple(float(v) for v in row.split(",")[:2])
+try:
+    old = [line.strip() for line in open(path).readlines()[1:] if line.strip()]
+except FileNotFoundError:
+    old = []
+fresh = {key(row) for row in new}
+rows = [row for row in old if key(row) not in fresh] + new
+rows.sort(key=lambda row: (key(row)[1], key(row)[0]))
+open(path, "w").write(header + "\n" + "\n".join(rows) + "\n")
+PYTHON
   column -s, -t "$table"
+  sweep_figure
+}
+
+# The figure of the aspect-ratio table: one series per spacing, against the published laws.
+sweep_figure() {
+  local table="$figures/column-collapse-aspect-ratio.csv"
+  local runout=() heights=()
+  local colours=('#c0392b' '#e67e22' '#16a085' '#7f8c8d') points=(7 5 9 11) k=0
+  for dx in $(tail -n +2 "$table" | cut -d, -f2 | sort -un); do
+    local pick="(\$2 == $dx ? \$5 : 1/0)" spacing
+    spacing="dx = L0/$(python3 -c "print(round(100/$dx))") ($dx mm)"
+    runout+=("'$table' using 1:$pick with linespoints pt ${points[k]} ps 1.5 lw 2 lc rgb '${colours[k]}' title 'SPH, $spacing'")
+    heights+=("'$table' using 1:(\$2 == $dx ? \$6 : 1/0) with linespoints pt ${points[k]} ps 1.5 lw 2 lc rgb '${colours[k]}' title 'SPH highest point, $spacing'")
+    k=$((k + 1))
+  done
+  local joined_runout joined_heights
+  joined_runout=$(IFS=,; echo "${runout[*]}")
+  joined_heights=$(IFS=,; echo "${heights[*]}")
   gnuplot <<GNUPLOT
-set terminal pngcairo size 1100,520
+set terminal pngcairo size 1100,560
 set output '$figures/column-collapse-aspect-ratio.png'
 set datafile separator ','
-set multiplot layout 1,2 title 'column collapse against the published laws, plane strain, dx = L0/$(python3 -c "print(round($width*1000/$dx))"), phi = 19.8 deg'
-set key below maxrows 4 font ',9'
+set multiplot layout 1,2 title 'column collapse against the published laws, plane strain, L0 = 0.1 m, phi = 19.8 deg'
+set key below maxrows 5 font ',9'
 set grid
 set xlabel 'aspect ratio a = H0 / L0'
 set xrange [0:4.3]
@@ -111,16 +147,15 @@ lajeunesse(a) = a < 3 ? 1.8*a : 1/0
 nguyen(a) = a < 0.65 ? 1/0 : (a < 1.5 ? 3.25*a**0.96 : 3.80*a**0.73)
 set ylabel 'normalised run-out {/Symbol D}L / L0'
 set yrange [0:12]
-plot '$table' using 1:5 every ::1 with linespoints pt 7 ps 1.5 lw 2 lc rgb '#c0392b' title 'SPH (this code)', \
+plot $joined_runout, \
   lube(x) with lines lw 2 dt 2 lc rgb '#2c3e50' title 'Lube et al. 2005, channel: 1.2 a (a < 1.8), 1.9 a^{2/3}', \
   lajeunesse(x) with lines lw 2 dt 3 lc rgb '#27ae60' title 'Lajeunesse et al. 2005, channel: 1.8 a (a < 3)', \
   nguyen(x) with lines lw 2 lc rgb '#8e44ad' title 'Nguyen, Bui and Fukagawa, 2D rods: 3.25 a^{0.96}, 3.80 a^{0.73}'
 set ylabel 'final height H_f / L0'
-set yrange [0:4.3]
+set yrange [0:2.5]
 lubeh(a) = a < 1.15 ? a : a**0.4
 nguyenh(a) = a < 0.65 ? a : a / (1.42*a**(2.0/3))
-plot '$table' using 1:6 every ::1 with linespoints pt 7 ps 1.5 lw 2 lc rgb '#c0392b' title 'SPH, highest point', \
-  '$table' using 1:7 every ::1 with points pt 4 ps 1.5 lw 2 lc rgb '#e67e22' title 'SPH, at the wall', \
+plot $joined_heights, \
   lubeh(x) with lines lw 2 dt 2 lc rgb '#2c3e50' title 'Lube et al. 2005: a (a < 1.15), a^{0.4}', \
   nguyenh(x) with lines lw 2 lc rgb '#8e44ad' title 'Nguyen, Bui and Fukagawa: H0/H_f = 1.42 a^{2/3} (a > 0.65)', \
   x with lines lw 1 dt 4 lc rgb 'black' title 'H_f = H0 (no collapse of the top)'
@@ -149,9 +184,10 @@ bench() {
 case "$mode" in
   convergence) convergence "$@" ;;
   sweep) sweep "$@" ;;
+  sweep-figure) sweep_figure ;;
   bench) bench "$@" ;;
   *)
-    echo "usage: $0 [build-dir] {convergence|sweep|bench} [args]" >&2
+    echo "usage: $0 [build-dir] {convergence|sweep|sweep-figure|bench} [args]" >&2
     exit 2
     ;;
 esac

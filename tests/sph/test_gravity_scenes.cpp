@@ -1,16 +1,22 @@
 // Scenes under gravity (issue 17) at coarse resolution: the geostatic stress of a damped soil
 // column, and the column collapse's mass, energy and qualitative deposit.
+#include <Eigen/SVD>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <iostream>
 #include <map>
+#include <sstream>
 
 #include "config/config.hpp"
 #include "models/model_factory.hpp"
 #include "scene_test_support.hpp"
 #include "sph/analysis/geostatic_stress.hpp"
+#include "sph/geometry/presets.hpp"
+#include "sph/scene.hpp"
 #include "sph/scenes/gravity_scene_support.hpp"
 
 using namespace shearband;
@@ -208,4 +214,117 @@ TEST_CASE("column collapse at coarse resolution: a taller column runs further an
   // Energy: no growth in the violent collapse either (0.1 % of the potential energy released).
   CHECK(tall["energy_rise"].get<double>() < 1e-3 * tall["released_potential_energy"].get<double>());
   CHECK(tall["final_mass"] == tall["initial_mass"]);
+}
+
+// The corrected collapse (kernel_correction = true) of the example at 10 mm, which blows up at
+// the toe (docs/slopes.md, "Kernel correction at the toe"): every step from 0.3 s the particle
+// with the largest acceleration is followed; when a particle first moves faster than 3 m/s (the
+// collapse itself stays under 1.5 m/s) the last 60 steps of the particles involved are printed:
+// position, speed, acceleration, density ratio, stress and the smallest singular value s of the
+// moment M_i = sum_j V_j (r_j - r_i) (x) grad W_ij (brute force over soil and wall particles),
+// with the smallest s among its neighbours. A record for docs/slopes.md, not a check.
+// OVERRIDES="sph.courant=0.1 geometry.tank_length=1.2 ..." changes the example's keys.
+TEST_CASE("corrected column collapse: the toe particle that leaves", "[.investigation]") {
+  Config config = Config::load(kColumnExample);
+  config.apply_override("sph.spacing=0.01");
+  config.apply_override("sph.kernel_correction=true");
+  if (const char* text = std::getenv("OVERRIDES")) {
+    std::istringstream words(text);
+    for (std::string word; words >> word;) config.apply_override(word);
+  }
+  ConfigSection material = config.section("material");
+  ConfigSection integration = config.section_or_empty("integration");
+  const auto model = make_model(material, integration);
+  const double density = material.number("density", Range::positive());
+  ConfigSection section = config.section("sph");
+  const PhysicsSettings physics = read_sph_physics(section, density, 2);
+  const double dx = physics.spacing, h = physics.smoothing_ratio * dx;
+  ConfigSection sizes = config.section("geometry");
+  geometry::ColumnGeometry column{0.2, 0.1, sizes.number("tank_length", Range::positive()), 0.15};
+  scenes::SoilDomain domain;
+  domain.regions.push_back(geometry::column_polygon(column));
+  const double mu = std::tan(19.8 * std::acos(-1.0) / 180.0);
+  domain.walls = geometry::column_walls(column, WallMode::frictional, WallMode::free_slip, mu);
+  domain.earth_pressure_coefficient = config.section_or_empty("loading").number_or(
+      "earth_pressure_coefficient", analysis::elastic_earth_pressure_coefficient(0.3),
+      Range::non_negative());
+  auto engine = scenes::make_gravity_engine(
+      physics, *model, scenes::build_domain(domain, dx, h, density, 9.81, false));
+  const auto& particles = engine->particles();
+  const Kernel& kernel = engine->kernel();
+  auto smallest_singular = [&](std::size_t i) {
+    Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
+    int count = 0;
+    for (std::size_t j = 0; j < particles.size(); ++j) {
+      const Eigen::Vector2d r = particles.position[j] - particles.position[i];
+      const double distance = r.norm();
+      if (j == i || distance >= kernel.support()) continue;
+      const Eigen::Vector2d grad = kernel.derivative(distance) * r / distance;
+      moment += particles.mass[j] / particles.density[j] * (r * grad.transpose());
+      ++count;
+    }
+    return std::make_pair(Eigen::JacobiSVD<Eigen::Matrix2d>(moment).singularValues()[1], count);
+  };
+  auto line = [&](std::size_t i) {
+    const auto [s, count] = smallest_singular(i);
+    double neighbour_s = 1e9;
+    std::size_t weakest = i;
+    for (std::size_t j = 0; j < particles.soil_count; ++j) {
+      if (j == i || (particles.position[j] - particles.position[i]).norm() >= kernel.support())
+        continue;
+      const double sj = smallest_singular(j).first;
+      if (sj < neighbour_s) neighbour_s = sj, weakest = j;
+    }
+    const auto& sigma = particles.state[i].stress;
+    std::ostringstream text;
+    text << std::setprecision(5) << engine->time() << " i=" << i
+         << " x=" << particles.position[i].x() << " y=" << particles.position[i].y()
+         << " |v|=" << particles.velocity[i].norm() << " |a|=" << engine->acceleration()[i].norm()
+         << " rho/rho0=" << particles.density[i] / density << " sxx=" << sigma(0)
+         << " syy=" << sigma(1) << " sxy=" << sigma(5) / std::sqrt(2.0) << " s=" << s
+         << " neighbours=" << count << " weakest neighbour " << weakest << " s=" << neighbour_s;
+    return text.str();
+  };
+  std::map<std::size_t, std::vector<std::string>> records;
+  std::vector<std::size_t> followed;
+  double next_print = 0.0;
+  while (engine->time() < 0.6) {
+    engine->step();
+    if (engine->time() >= next_print) {
+      // The lowest density and the furthest soil particle: the front and its thinning.
+      std::size_t thinnest = 0, furthest = 0;
+      for (std::size_t i = 0; i < particles.soil_count; ++i) {
+        if (particles.density[i] < particles.density[thinnest]) thinnest = i;
+        if (particles.position[i].x() > particles.position[furthest].x()) furthest = i;
+      }
+      std::cout << std::setprecision(4) << "t=" << engine->time()
+                << " lowest rho/rho0=" << particles.density[thinnest] / density << " (particle "
+                << thinnest << " at " << particles.position[thinnest].transpose()
+                << ", s=" << smallest_singular(thinnest).first
+                << ") furthest x=" << particles.position[furthest].x() << " (particle " << furthest
+                << ")\n";
+      next_print += 0.02;
+    }
+    if (engine->time() < 0.3) continue;
+    std::size_t top = 0, fastest = 0;
+    for (std::size_t i = 0; i < particles.soil_count; ++i) {
+      if (engine->acceleration()[i].norm() > engine->acceleration()[top].norm()) top = i;
+      if (particles.velocity[i].norm() > particles.velocity[fastest].norm()) fastest = i;
+    }
+    if (engine->time() > 0.49) {
+      for (std::size_t i : {top, fastest}) {
+        auto& record = records[i];
+        record.push_back(line(i));
+        if (record.size() > 60) record.erase(record.begin());
+      }
+    }
+    if (particles.velocity[fastest].norm() > 3.0) {
+      for (const auto& [i, record] : records) {
+        std::cout << "particle " << i << " (start row " << i / 20 << ", column " << i % 20 << ")\n";
+        for (const auto& text : record) std::cout << "  " << text << '\n';
+      }
+      break;
+    }
+  }
+  std::cout << "stopped at t = " << engine->time() << " after " << engine->steps() << " steps\n";
 }
