@@ -152,10 +152,6 @@ Settled settle(const std::string& text, const std::string& name, double skip) {
   return settled;
 }
 
-nlohmann::json summary_of(const std::string& folder) {
-  return nlohmann::json::parse(contents(folder + "/summary.json"));
-}
-
 std::string number(double value) {
   std::ostringstream text;
   text << std::setprecision(17) << value;
