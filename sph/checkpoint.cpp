@@ -48,6 +48,17 @@ void Engine<D>::save(std::ostream& out) const {
   put_vector(out, search_.reference());
   put(out, search_.rebuilds());
   if (seepage_) seepage_->save(out);  // the scene attaches it again before a restore
+  if (coupled_) {                     // the staggered scheme's state (hydro_mechanics.cpp)
+    put_vector(out, context_.pore_fluid_pressure);
+    put_vector(out, suction_);
+    put_vector(out, relaxed_suction_);
+    put(out, relaxation_.relaxations);
+    put(out, relaxation_.steps);
+    put(out, relaxation_.unsettled);
+    put(out, relaxation_.first_unsettled_time);
+    put(out, relaxation_.last_settled);
+    put(out, relaxation_.last_kinetic_energy_ratio);
+  }
 
   if (nonlocal_) {  // the nonlocal average's own pairs (the scene's fingerprint has the mode)
     put_vector(out, nonlocal_->search().reference());
@@ -100,6 +111,17 @@ void Engine<D>::restore(std::istream& in) {
   get(in, rebuilds);
   search_.restore(reference, particles_.soil_count, rebuilds);
   if (seepage_) seepage_->restore(in);
+  if (coupled_) {
+    get_vector(in, context_.pore_fluid_pressure);
+    get_vector(in, suction_);
+    get_vector(in, relaxed_suction_);
+    get(in, relaxation_.relaxations);
+    get(in, relaxation_.steps);
+    get(in, relaxation_.unsettled);
+    get(in, relaxation_.first_unsettled_time);
+    get(in, relaxation_.last_settled);
+    get(in, relaxation_.last_kinetic_energy_ratio);
+  }
 
   if (nonlocal_) {
     std::vector<Vec> nonlocal_reference;

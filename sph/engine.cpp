@@ -105,6 +105,7 @@ Engine<D>::Engine(const PhysicsSettings& settings, MaterialTable materials, Part
   search_.configure(kernel_.support(), 0.3 * kernel_.h);
   const double sound_speed = materials_.largest_sound_speed();
   time_step_ = settings_.courant * kernel_.h / sound_speed;  // Eq 3.34
+  mechanical_step_ = time_step_;
   // Wall particles carry their wall's velocity; their mass and density never change.
   for (std::size_t i = particles_.soil_count; i < particles_.size(); ++i) {
     particles_.velocity[i] = walls_.at(particles_.wall[i]).velocity;
@@ -184,12 +185,15 @@ void Engine<D>::advance_state(const MaterialState* before, double dt, MaterialSt
       increment_scratch_[i] = strain_increment<D>(context_.gradient[i], dt);
     }
     const int* material = particles_.material.data();
+    const bool own_suction = !suction_.empty();  // one update per particle, at its suction
     for (long run = begin; run < end;) {
       long next = run + 1;
-      while (next < end && material[next] == material[run]) ++next;
+      while (!own_suction && next < end && material[next] == material[run]) ++next;
+      StepContext local = context;
+      if (own_suction) local.suction = suction_[run];
       materials_.model(material[run])
-          .update_many(next - run, start + run, increment_scratch_.data() + run, context,
-                       after + run, report_scratch_.data() + run);
+          .update_many(next - run, start + run, increment_scratch_.data() + run, local, after + run,
+                       report_scratch_.data() + run);
       run = next;
     }
     if (nonlocal_) {
@@ -263,7 +267,9 @@ void Engine<D>::attach_seepage(std::unique_ptr<terms::Seepage<D>> seepage) {
 
 template <int D>
 void Engine<D>::step() {
-  if (seepage_) {
+  if (coupled_) {
+    hydro_mechanical_step();
+  } else if (seepage_) {
     seepage_->advance(time_step_);
   } else if (settings_.integrator == Integrator::rk4) {
     rk4_step();
@@ -277,7 +283,7 @@ void Engine<D>::step() {
 template <int D>
 void Engine<D>::leap_frog_step() {
   const std::size_t soil = particles_.soil_count;
-  const double dt = time_step_;
+  const double dt = mechanical_step_;
   // The arrays hold the half-step values v, rho, sigma at n - 1/2 (Eqs 3.30-3.32); predict them
   // at n with the rates of the last step, evaluate the rates at n, then advance to n + 1/2.
   double kick = dt;

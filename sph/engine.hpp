@@ -26,6 +26,7 @@
 #include "sph/neighbours.hpp"
 #include "sph/particles.hpp"
 #include "sph/terms/nonlocal_strain.hpp"
+#include "sph/terms/pore_pressure.hpp"
 #include "sph/terms/rate_passes.hpp"
 #include "sph/terms/seepage.hpp"
 #include "sph/terms/term_list.hpp"
@@ -135,6 +136,39 @@ class Engine {
   // §6.4.1. The mechanical relaxation between hydraulic steps is not built yet.
   void attach_seepage(std::unique_ptr<terms::Seepage<D>> seepage);
   const terms::Seepage<D>* seepage() const { return seepage_.get(); }
+  // The staggered hydro-mechanical scheme (sph/hydro_mechanics.cpp, docs/sph.md): the seepage
+  // stage attached as above, and after a hydraulic step that moved some particle's suction by
+  // `suction_change` since the last relaxation, each particle's Bishop pressure (Eq 6.11, for the
+  // PorePressure term the scene composed) and suction (for the model's update) are taken from the
+  // stage and the skeleton relaxed to equilibrium (relax). The first step always relaxes.
+  void couple_seepage(std::unique_ptr<terms::Seepage<D>> seepage,
+                      const terms::CouplingParameters& coupling);
+  // The stage of a coupled engine, to change its held pressures (the rain starts after the
+  // start's relaxation).
+  terms::Seepage<D>* coupled_seepage() { return coupled_ ? seepage_.get() : nullptr; }
+  // Relaxes now at the stage's suctions (what the first coupled step does when no relaxation
+  // came before it): a scene relaxes the start this way before it changes the boundaries.
+  void relax_to_stage();
+  // Per soil particle: p^F of Eq 6.11 (the PorePressure term's; empty: dry) and the suction every
+  // update of the particle's model sees (empty: each update sees 0).
+  void set_pore_fluid_pressure(std::vector<double> pressure);
+  void set_suction(std::vector<double> suction);
+  const std::vector<double>& pore_fluid_pressure() const { return context_.pore_fluid_pressure; }
+  const std::vector<double>& suction() const { return suction_; }
+  // Damped leap-frog steps at the mechanical step (Eq 3.34), the engine's time held, until the
+  // largest kinetic energy of a window of `minimum_steps` steps falls to `kinetic_energy_ratio`
+  // of its peak in this relaxation, or `maximum_steps` were taken; true when it settled. The
+  // damping is the ViscousDamping term's (the scene composes it and switches it on).
+  bool relax(long minimum_steps, long maximum_steps, double kinetic_energy_ratio);
+  struct RelaxationRecord {
+    long relaxations = 0, steps = 0, unsettled = 0;
+    double first_unsettled_time = -1.0;  // engine time of the first relaxation that did not settle
+    bool last_settled = true;
+    double last_kinetic_energy_ratio = 0.0;
+  };
+  const RelaxationRecord& relaxation() const { return relaxation_; }
+  // The step of Eq 3.34 the mechanical steps take; time_step() unless a seepage stage is attached.
+  double mechanical_time_step() const { return mechanical_step_; }
 
  private:
   Engine(const PhysicsSettings& settings, MaterialTable materials, Particles<D> particles,
@@ -183,6 +217,14 @@ class Engine {
   bool first_step_ = true;
   std::vector<std::size_t> held_;
   std::unique_ptr<terms::Seepage<D>> seepage_;
+  // The staggered coupling (hydro_mechanics.cpp).
+  void hydro_mechanical_step();
+  bool coupled_ = false;
+  terms::CouplingParameters coupling_;
+  std::vector<double> suction_;          // per soil particle, for the model updates
+  std::vector<double> relaxed_suction_;  // the stage's suction at the last relaxation
+  double mechanical_step_ = 0.0;
+  RelaxationRecord relaxation_;
 
   // The nonlocal softening variable (terms/nonlocal_strain.hpp), when it is on.
   std::unique_ptr<terms::NonlocalAverage<D>> nonlocal_;

@@ -52,8 +52,8 @@ double stable_time_step(const Engine<D>& engine, std::string* limit) {
   speed = std::sqrt(speed);
   push = std::sqrt(push);
   const double h = engine.kernel().h, courant = engine.settings().courant;
-  // The engine's step is C h / c (Eq 3.34), which gives its sound speed.
-  const double sound = courant * h / engine.time_step();
+  // The engine's mechanical step is C h / c (Eq 3.34), which gives its sound speed.
+  const double sound = courant * h / engine.mechanical_time_step();
   const double by_speed = courant * h / (sound + speed);
   const double by_force = push > 0.0 ? 0.25 * std::sqrt(h / push) : by_speed;
   if (limit) *limit = by_force < by_speed ? "acceleration" : "speed";
@@ -65,10 +65,10 @@ std::string time_step_watchdog(const Engine<D>& engine, double fraction) {
   if (fraction <= 0.0) return {};
   std::string limit;
   const double stable = stable_time_step(engine, &limit);
-  if (stable >= fraction * engine.time_step()) return {};
+  if (stable >= fraction * engine.mechanical_time_step()) return {};
   std::ostringstream text;
   text << std::setprecision(4) << "watchdog 'time step': the stable step of the current state is "
-       << stable << " s, below " << fraction << " of the step " << engine.time_step()
+       << stable << " s, below " << fraction << " of the step " << engine.mechanical_time_step()
        << " s the run takes (limited by the particles' "
        << (limit == "speed" ? "speed, Eq 3.34 with c + max |v|"
                             : "acceleration, 0.25 sqrt(h / max |a|)")

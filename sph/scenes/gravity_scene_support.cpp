@@ -14,6 +14,13 @@ std::unique_ptr<Engine<2>> make_gravity_engine(const PhysicsSettings& settings,
                                      std::move(domain.walls), GravityTerms{});
 }
 
+std::unique_ptr<Engine<2>> make_unsaturated_engine(const PhysicsSettings& settings,
+                                                   MaterialTable materials,
+                                                   DomainParticles domain) {
+  return std::make_unique<Engine<2>>(settings, std::move(materials), std::move(domain.particles),
+                                     std::move(domain.walls), UnsaturatedGravityTerms{});
+}
+
 EnergyBudget energy_budget(const Engine<2>& engine) {
   const PhysicsSettings& settings = engine.settings();
   const double gravity = settings.gravity.enabled ? settings.gravity.acceleration : 0.0;

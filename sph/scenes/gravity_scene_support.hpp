@@ -16,8 +16,17 @@ using GravityTerms = TermList<terms::KernelCorrection, terms::Continuity, terms:
                               terms::ArtificialViscosity, terms::ViscousDamping, terms::Gravity,
                               terms::WallFriction>;
 
+// Unsaturated soil (thesis chapter 6): the same terms with the pore fluid's share of the total
+// stress (terms/pore_pressure.hpp) before every term that reads the stress.
+using UnsaturatedGravityTerms =
+    TermList<terms::KernelCorrection, terms::Continuity, terms::PorePressure,
+             terms::ArtificialStress, terms::ArtificialViscosity, terms::ViscousDamping,
+             terms::Gravity, terms::WallFriction>;
+
 std::unique_ptr<Engine<2>> make_gravity_engine(const PhysicsSettings& settings, const Model& model,
                                                DomainParticles domain);
+std::unique_ptr<Engine<2>> make_unsaturated_engine(const PhysicsSettings& settings,
+                                                   MaterialTable materials, DomainParticles domain);
 // With a material per index of Particles::material (the regions of a general scene).
 std::unique_ptr<Engine<2>> make_gravity_engine(const PhysicsSettings& settings,
                                                MaterialTable materials, DomainParticles domain);

@@ -66,6 +66,8 @@ struct RateContext {
   // Eq 4.13 the confining term was applied with (0 where it was off); empty without the term.
   std::vector<double> surface_index;
   std::vector<double> confining_factor;
+  // Pore-fluid pressure p^F of Eq 6.11 per soil particle (terms/pore_pressure.hpp); empty: dry.
+  std::vector<double> pore_fluid_pressure;
 
   // Per wall particle (index minus soil): interpolation particles' stress and velocity (Eq 3.29).
   std::vector<Mat> boundary_stress;

@@ -1,0 +1,126 @@
+// The staggered hydro-mechanical scheme of the engine (engine.hpp, couple_seepage; docs/sph.md
+// "The staggered scheme"): hydraulic steps at their own stability limit with the skeleton held,
+// and a damped mechanical relaxation to equilibrium whenever the suction has moved enough for the
+// Bishop stress (Eqs 6.11-6.12) and the suction-dependent strength (Eqs 6.69-6.72) to matter.
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "models/effective_stress.hpp"
+#include "sph/engine.hpp"
+
+namespace shearband::sph {
+
+template <int D>
+void Engine<D>::set_pore_fluid_pressure(std::vector<double> pressure) {
+  if (!pressure.empty() && pressure.size() != particles_.soil_count) {
+    throw InputError("sph: expected a pore-fluid pressure for each of the " +
+                     std::to_string(particles_.soil_count) + " soil particles, found " +
+                     std::to_string(pressure.size()));
+  }
+  context_.pore_fluid_pressure = std::move(pressure);
+}
+
+template <int D>
+void Engine<D>::set_suction(std::vector<double> suction) {
+  if (!suction.empty() && suction.size() != particles_.soil_count) {
+    throw InputError("sph: expected a suction for each of the " +
+                     std::to_string(particles_.soil_count) + " soil particles, found " +
+                     std::to_string(suction.size()));
+  }
+  suction_ = std::move(suction);
+}
+
+template <int D>
+bool Engine<D>::relax(long minimum_steps, long maximum_steps, double kinetic_energy_ratio) {
+  // Judged on windows of `minimum_steps`: the kinetic energy of a ringing skeleton passes through
+  // zero twice a period, so a single step's value could call an oscillation settled.
+  double peak = 0.0, window = 0.0;
+  long taken = 0;
+  bool settled = false;
+  while (taken < maximum_steps) {
+    leap_frog_step();
+    ++taken;
+    const double energy = kinetic_energy();
+    peak = std::max(peak, energy);
+    window = std::max(window, energy);
+    if (taken % minimum_steps == 0) {
+      relaxation_.last_kinetic_energy_ratio = peak > 0.0 ? window / peak : 0.0;
+      if (window <= kinetic_energy_ratio * peak) {
+        settled = true;
+        break;
+      }
+      window = 0.0;
+    }
+  }
+  relaxation_.relaxations += 1;
+  relaxation_.steps += taken;
+  relaxation_.last_settled = settled;
+  if (!settled) {
+    relaxation_.unsettled += 1;
+    if (relaxation_.first_unsettled_time < 0.0) relaxation_.first_unsettled_time = time_;
+  }
+  return settled;
+}
+
+template <int D>
+void Engine<D>::couple_seepage(std::unique_ptr<terms::Seepage<D>> seepage,
+                               const terms::CouplingParameters& coupling) {
+  if (settings_.integrator != Integrator::leap_frog) {
+    throw InputError(
+        "sph: the staggered hydro-mechanical scheme relaxes with leap-frog steps: "
+        "expected [sph] integrator = \"leap-frog\", found \"rk4\"");
+  }
+  attach_seepage(std::move(seepage));
+  coupling_ = coupling;
+  coupled_ = true;
+}
+
+template <int D>
+void Engine<D>::relax_to_stage() {
+  if (!coupled_) throw InputError("sph: relax_to_stage needs a coupled seepage stage");
+  const terms::Seepage<D>& stage = *seepage_;
+  const std::size_t soil = particles_.soil_count;
+  const double air = stage.parameters().air_pressure;
+  std::vector<double> pressure(soil), suction(soil);
+  for (std::size_t i = 0; i < soil; ++i) {
+    pressure[i] = shearband::pore_fluid_pressure(stage.saturation()[i], stage.pressure()[i], air);
+    suction[i] = stage.suction(i);
+  }
+  relaxed_suction_ = suction;
+  context_.pore_fluid_pressure = std::move(pressure);
+  suction_ = std::move(suction);
+  relax(coupling_.minimum_steps, coupling_.maximum_steps, coupling_.kinetic_energy_ratio);
+}
+
+template <int D>
+void Engine<D>::hydro_mechanical_step() {
+  // A relaxation that did not settle is the failure: the rain stops there, and the run-out is a
+  // dynamic run of its own (docs/sph.md), so the remaining steps leave the state as it is.
+  if (relaxation_.unsettled > 0) return;
+  // The first step starts with the skeleton in equilibrium under the initial suction.
+  if (relaxed_suction_.empty()) relax_to_stage();
+  seepage_->advance(time_step_);
+  double change = 0.0;
+  for (std::size_t i = 0; i < relaxed_suction_.size(); ++i) {
+    change = std::max(change, std::abs(seepage_->suction(i) - relaxed_suction_[i]));
+  }
+  if (change >= coupling_.suction_change) relax_to_stage();
+}
+
+template void Engine<2>::set_pore_fluid_pressure(std::vector<double>);
+template void Engine<3>::set_pore_fluid_pressure(std::vector<double>);
+template void Engine<2>::set_suction(std::vector<double>);
+template void Engine<3>::set_suction(std::vector<double>);
+template bool Engine<2>::relax(long, long, double);
+template bool Engine<3>::relax(long, long, double);
+template void Engine<2>::couple_seepage(std::unique_ptr<terms::Seepage<2>>,
+                                        const terms::CouplingParameters&);
+template void Engine<3>::couple_seepage(std::unique_ptr<terms::Seepage<3>>,
+                                        const terms::CouplingParameters&);
+template void Engine<2>::relax_to_stage();
+template void Engine<3>::relax_to_stage();
+template void Engine<2>::hydro_mechanical_step();
+template void Engine<3>::hydro_mechanical_step();
+
+}  // namespace shearband::sph

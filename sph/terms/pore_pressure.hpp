@@ -1,0 +1,78 @@
+// The pore fluid in the mixture's momentum balance (thesis Eqs 6.38 and 6.68) with Bishop's
+// effective stress (Eqs 6.11-6.12, models/effective_stress.hpp): each soil particle's model
+// integrates the skeleton's effective stress sigma', and the momentum equation sees the total
+// stress sigma = sigma' - p^F I, p^F = S_r p_l + (1 - S_r) p_a, tension positive as every stress
+// here (a suction, p_l < p_a, makes p^F negative and the skeleton's stress more compressive than
+// the total one).
+//
+// The term turns the stress block of every particle into the total stress before the momentum
+// pass, so the stress divergence (every form of stress_divergence.hpp), the walls' mirrored
+// stresses and the artificial stress of the terms after it all act on sigma. Eq 6.68 as printed
+// writes the fluid part as S_r^i sum m_j (p_l^j - p_l^i) / (rho_i rho_j) grad W_ij, a gradient of
+// p_l weighted by the particle's own S_r: it drops the p_l grad S_r part of grad p^F (the
+// "small gradients of S_r" of §6.3.3) and, being a difference, leaves a free surface under a
+// pore pressure without the traction -p^F n the total stress must balance there. The total-stress
+// form keeps both (an open slope face carries zero total traction, so a suction compresses its
+// skeleton by S_r s, which is what holds an unsaturated face up) and reduces to Eq 6.68 inside a
+// uniform saturation.
+//
+// The pressures come from RateContext::pore_fluid_pressure (one per soil particle, set by the
+// engine's staggered coupling or by a scene); empty means dry (p^F = 0), which leaves every
+// stress bit as it was. Composed only by the scenes of unsaturated soil.
+#pragma once
+
+#include <limits>
+
+#include "config/config.hpp"
+#include "sph/terms/term_base.hpp"
+
+namespace shearband::sph::terms {
+
+// The staggered scheme's keys ([hydraulics], docs/sph.md "The staggered scheme").
+struct CouplingParameters {
+  // A mechanical relaxation follows a hydraulic step once some particle's suction has moved this
+  // far (Pa) since the last relaxation.
+  double suction_change = 1.0e3;
+  // A relaxation runs damped mechanical steps in windows of `minimum_steps` and stops when the
+  // largest kinetic energy of a window has fallen to `kinetic_energy_ratio` of its peak in that
+  // relaxation (settled), or after `maximum_steps` (not settled: the slope is moving).
+  long minimum_steps = 500;
+  long maximum_steps = 20000;
+  double kinetic_energy_ratio = 1.0e-3;
+  static CouplingParameters read(ConfigSection& hydraulics) {
+    CouplingParameters parameters;
+    parameters.suction_change = hydraulics.number_or("relaxation_suction_change",
+                                                     parameters.suction_change, Range::positive());
+    parameters.minimum_steps =
+        hydraulics.integer_or("relaxation_minimum_steps", parameters.minimum_steps, 1, 100000000);
+    parameters.maximum_steps =
+        hydraulics.integer_or("relaxation_maximum_steps", parameters.maximum_steps, 1, 100000000);
+    if (parameters.maximum_steps < parameters.minimum_steps) {
+      hydraulics.fail("relaxation_maximum_steps", "expected at least relaxation_minimum_steps = " +
+                                                      std::to_string(parameters.minimum_steps) +
+                                                      ", found " +
+                                                      std::to_string(parameters.maximum_steps));
+    }
+    parameters.kinetic_energy_ratio =
+        hydraulics.number_or("relaxation_kinetic_energy_ratio", parameters.kinetic_energy_ratio,
+                             Range{0.0, 1.0, false, false});
+    return parameters;
+  }
+};
+
+template <int D>
+struct PorePressure : TermBase<D> {
+  template <class Settings>
+  explicit PorePressure(const Settings&) {}
+
+  void before_momentum(RateContext<D>& context) {
+    const std::vector<double>& pressure = context.pore_fluid_pressure;
+    if (pressure.empty()) return;
+    SHEARBAND_PARALLEL_FOR
+    for (std::size_t i = 0; i < context.soil; ++i) {
+      context.stress_plane[i].diagonal().array() -= pressure[i];  // Eq 6.12: sigma = sigma' - p^F
+    }
+  }
+};
+
+}  // namespace shearband::sph::terms
