@@ -224,6 +224,7 @@ class Engine {
   std::vector<double> suction_;          // per soil particle, for the model updates
   std::vector<double> relaxed_suction_;  // the stage's suction at the last relaxation
   double mechanical_step_ = 0.0;
+  double relaxation_clock_ = 0.0;  // hydraulic time of a relaxation beyond time_ (in a step)
   RelaxationRecord relaxation_;
 
   // The nonlocal softening variable (terms/nonlocal_strain.hpp), when it is on.

@@ -58,7 +58,9 @@ bool Engine<D>::relax(long minimum_steps, long maximum_steps, double kinetic_ene
   relaxation_.last_settled = settled;
   if (!settled) {
     relaxation_.unsettled += 1;
-    if (relaxation_.first_unsettled_time < 0.0) relaxation_.first_unsettled_time = time_;
+    if (relaxation_.first_unsettled_time < 0.0) {
+      relaxation_.first_unsettled_time = time_ + relaxation_clock_;
+    }
   }
   return settled;
 }
@@ -72,6 +74,7 @@ void Engine<D>::couple_seepage(std::unique_ptr<terms::Seepage<D>> seepage,
         "expected [sph] integrator = \"leap-frog\", found \"rk4\"");
   }
   attach_seepage(std::move(seepage));
+  if (coupling.time_step > 0.0) time_step_ = std::min(time_step_, coupling.time_step);
   coupling_ = coupling;
   coupled_ = true;
 }
@@ -101,11 +104,13 @@ void Engine<D>::hydro_mechanical_step() {
   // The first step starts with the skeleton in equilibrium under the initial suction.
   if (relaxed_suction_.empty()) relax_to_stage();
   seepage_->advance(time_step_);
+  relaxation_clock_ = time_step_;  // a relaxation now belongs to the end of this hydraulic step
   double change = 0.0;
   for (std::size_t i = 0; i < relaxed_suction_.size(); ++i) {
     change = std::max(change, std::abs(seepage_->suction(i) - relaxed_suction_[i]));
   }
   if (change >= coupling_.suction_change) relax_to_stage();
+  relaxation_clock_ = 0.0;
 }
 
 template void Engine<2>::set_pore_fluid_pressure(std::vector<double>);

@@ -39,8 +39,13 @@ struct CouplingParameters {
   long minimum_steps = 500;
   long maximum_steps = 20000;
   double kinetic_energy_ratio = 1.0e-3;
+  // The longest hydraulic step (s; 0: the stability limit of the start). The limit of a dry start
+  // can be long (low permeability), and the suction is checked once per step.
+  double time_step = 0.0;
   static CouplingParameters read(ConfigSection& hydraulics) {
     CouplingParameters parameters;
+    parameters.time_step =
+        hydraulics.number_or("time_step", parameters.time_step, Range::non_negative());
     parameters.suction_change = hydraulics.number_or("relaxation_suction_change",
                                                      parameters.suction_change, Range::positive());
     parameters.minimum_steps =
