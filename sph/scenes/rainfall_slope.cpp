@@ -88,15 +88,7 @@ RainfallSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
                                "the staggered scheme relaxes with leap-frog steps: expected "
                                "\"leap-frog\", found \"rk4\"");
   }
-  ConfigSection geometry = config.section("geometry");
-  geometry::SlopeGeometry& g = spec.slope;
-  g.slope_height = geometry.number("slope_height", Range::positive());
-  g.slope_angle = geometry.number("slope_angle", Range{0.0, 90.0, false, true});
-  g.crest_length = geometry.number("crest_length", Range::positive());
-  g.toe_length = geometry.number_or("toe_length", 0.0, Range::non_negative());
-  g.foundation_depth = geometry.number_or("foundation_depth", 0.0, Range::non_negative());
-  geometry::validate(g, config.source_name() + ": [geometry]");
-  require_kernel_room(geometry, "slope_height", g.slope_height, spec.physics);
+  spec.slope = read_slope_geometry(config, spec.physics);
 
   ConfigSection material = config.section("material");
   spec.hydraulic = terms::HydraulicMaterial::read(material);

@@ -30,6 +30,19 @@ SceneHead read_scene_head(Config& config, const std::string& type, int required_
   return head;
 }
 
+geometry::SlopeGeometry read_slope_geometry(Config& config, const PhysicsSettings& physics) {
+  ConfigSection geometry = config.section("geometry");
+  geometry::SlopeGeometry g;
+  g.slope_height = geometry.number("slope_height", Range::positive());
+  g.slope_angle = geometry.number("slope_angle", Range{0.0, 90.0, false, true});
+  g.crest_length = geometry.number("crest_length", Range::positive());
+  g.toe_length = geometry.number_or("toe_length", 0.0, Range::non_negative());
+  g.foundation_depth = geometry.number_or("foundation_depth", 0.0, Range::non_negative());
+  geometry::validate(g, config.source_name() + ": [geometry]");
+  require_kernel_room(geometry, "slope_height", g.slope_height, physics);
+  return g;
+}
+
 void require_kernel_room(ConfigSection& section, const char* key, double length,
                          const PhysicsSettings& physics) {
   const double support = 2.0 * physics.smoothing_ratio * physics.spacing;

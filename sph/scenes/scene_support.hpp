@@ -10,6 +10,7 @@
 
 #include "config/config.hpp"
 #include "sph/engine.hpp"
+#include "sph/geometry/presets.hpp"
 #include "sph/scenes/scene.hpp"
 
 namespace shearband::sph {
@@ -27,6 +28,11 @@ SceneHead read_scene_head(Config& config, const std::string& type, int required_
 // Fails `key` of `section` unless `length` holds two kernel supports.
 void require_kernel_room(ConfigSection& section, const char* key, double length,
                          const PhysicsSettings& physics);
+
+// The [geometry] keys of a slope (slope_height, slope_angle, crest_length, toe_length,
+// foundation_depth), validated, the height with room for the kernel: the slope and
+// rainfall-slope scenes.
+geometry::SlopeGeometry read_slope_geometry(Config& config, const PhysicsSettings& physics);
 
 // Fails [sph] gravity when the scene does not compose the gravity term.
 void refuse_gravity(Config& config, const PhysicsSettings& physics, const std::string& scene);

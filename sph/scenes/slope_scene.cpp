@@ -24,19 +24,6 @@ void require_perfect_mohr_coulomb(const Model& model, ConfigSection& material) {
   }
 }
 
-geometry::SlopeGeometry read_geometry(Config& config, const PhysicsSettings& physics) {
-  ConfigSection geometry = config.section("geometry");
-  geometry::SlopeGeometry g;
-  g.slope_height = geometry.number("slope_height", Range::positive());
-  g.slope_angle = geometry.number("slope_angle", Range{0.0, 90.0, false, true});
-  g.crest_length = geometry.number("crest_length", Range::positive());
-  g.toe_length = geometry.number_or("toe_length", 0.0, Range::non_negative());
-  g.foundation_depth = geometry.number_or("foundation_depth", 0.0, Range::non_negative());
-  geometry::validate(g, config.source_name() + ": [geometry]");
-  require_kernel_room(geometry, "slope_height", g.slope_height, physics);
-  return g;
-}
-
 std::string describe(const geometry::SlopeGeometry& g) {
   std::ostringstream text;
   text << std::setprecision(17) << "H=" << g.slope_height << " angle=" << g.slope_angle
@@ -55,7 +42,7 @@ GeneralSpec read_spec(Config& config) {
     config.section("sph").fail("gravity", "a slope needs gravity: expected true, found false");
   }
   spec.physics.damping.enabled = false;
-  const geometry::SlopeGeometry g = read_geometry(config, spec.physics);
+  const geometry::SlopeGeometry g = read_slope_geometry(config, spec.physics);
   spec.description = describe(g);
   ConfigSection loading = config.section_or_empty("loading");
   spec.domain.regions.push_back(geometry::slope_polygon(g));
