@@ -324,16 +324,7 @@ CalibrationProblem read_calibration(Config& config) {
     experiment.confining_stress = section.number("confining_stress", Range::stress_magnitude());
     experiment.name = section.text_or(
         "name", experiment.type + " at " + format(experiment.confining_stress / 1e3) + " kPa");
-    experiment.file = section.file_path("file");
-    std::error_code missing;
-    if (!std::filesystem::is_regular_file(experiment.file, missing)) {
-      section.fail("file",
-                   std::string("expected a CSV file of measured eps_a and q and/or eps_v; found ") +
-                       (std::filesystem::exists(experiment.file, missing)
-                            ? "something that is not a regular file"
-                            : "no file") +
-                       " at " + experiment.file);
-    }
+    experiment.file = section.input_file("file", "a CSV file of measured eps_a and q and/or eps_v");
     const MeasuredCurve measured = read_measured_csv(experiment.file);
     double largest = 0.0;
     for (double eps : measured.axial_strain) largest = std::max(largest, std::abs(eps));

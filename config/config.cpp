@@ -399,6 +399,21 @@ std::string ConfigSection::file_path(std::string_view key) {
   return (std::filesystem::path(data_->folder) / path).lexically_normal().string();
 }
 
+std::string ConfigSection::input_file(std::string_view key, const std::string& expected) {
+  const std::string path = file_path(key);
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (std::filesystem::is_regular_file(status)) return path;
+  const char* found =
+      !std::filesystem::exists(status)        ? "no file"
+      : std::filesystem::is_directory(status) ? "a folder"
+      : std::filesystem::is_fifo(status)      ? "a FIFO"
+      : std::filesystem::is_character_file(status) || std::filesystem::is_block_file(status)
+          ? "a device"
+          : "something that is not a regular file";
+  fail(key, "expected " + expected + "; found " + found + " at " + path);
+}
+
 std::vector<double> ConfigSection::numbers(std::string_view key, const Range& range) {
   const auto* found = static_cast<const toml::node*>(node(key));
   const std::string expected = "an array of numbers in " + range.describe();

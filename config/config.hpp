@@ -39,6 +39,10 @@ class ConfigSection final : public ParameterSource {
   // A path given relative to the configuration file's folder, returned as usable from the
   // current directory.
   std::string file_path(std::string_view key);
+  // file_path for a file the program reads: fails the key unless a regular file is there (a
+  // FIFO or a device would block or never end, a folder is a mistake). `expected` says what
+  // the file should hold, for the message.
+  std::string input_file(std::string_view key, const std::string& expected);
   // A list of numbers, e.g. `confining_stresses = [50e3, 100e3]`.
   std::vector<double> numbers(std::string_view key, const Range& range);
   // A list of strings, e.g. `fields = ["stress", "velocity"]`.

@@ -174,7 +174,7 @@ std::vector<Stage> read_stage(ConfigSection& section, bool in_sequence, Vector6&
   stage.type = read_type(section);
   stage.origin = section.name();
   if (stage.type == TestType::table) {
-    const std::string path = section.file_path("file");
+    const std::string path = section.input_file("file", "a CSV table of time and six components");
     const int steps_per_row = static_cast<int>(section.integer_or("steps_per_row", 1, 1, 10000000));
     has_table = true;
     if (section.has("suction")) {

@@ -324,8 +324,8 @@ GeneralSpec read_spec(Config& config) {
   std::vector<Point> soil, corners;
   if (from_file) {
     ConfigSection particles = config.section("particles");
-    spec.domain.points =
-        read_particle_file(particles.file_path("file"), names, spec.physics.spacing);
+    spec.domain.points = read_particle_file(
+        particles.input_file("file", "a CSV file of x, y, region"), names, spec.physics.spacing);
     for (const auto& particle : spec.domain.points) soil.push_back(particle.position);
     corners = soil;
   } else {

@@ -1,6 +1,8 @@
 // Issue 13, defects 11, 13 and 14, as the outside campaign reproduced them: each bad input exits
 // 2 before any work, with a message that names the real problem (the file, key or option, what
 // was expected and what was found), and leaves no output behind.
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -162,4 +164,26 @@ TEST_CASE("an unknown section from --set is blamed on --set, not on the file", "
   CHECK(result.exit_code == 2);
   CHECK_THAT(result.output, Contains("--set foo.bar") && Contains("unknown section [foo]"));
   CHECK_THAT(result.output, !Contains("set-section.toml"));
+}
+
+// A table file that is a FIFO made `drive` wait for a writer forever, and a folder gave "Header
+// missing"; every data file a configuration names must now be a regular file, checked before
+// work (config/ input_file).
+TEST_CASE("a table file that is a FIFO or a folder is refused, not waited on", "[cli][messages]") {
+  const std::string fifo = temporary("table-fifo.csv");
+  std::filesystem::remove(fifo);
+  REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+  const std::string folder = temporary("table-folder.csv");
+  std::filesystem::create_directories(folder);
+  for (const auto& [path, found] : {std::pair{fifo, "a FIFO"}, std::pair{folder, "a folder"}}) {
+    const std::string config = write_temporary(
+        "table-special.toml", kMohrCoulomb + "[test]\ntype = \"table\"\nfile = \"" + path +
+                                  "\"\nconfining_stress = 100.0e3\nsteps_per_row = 5\n");
+    const Run result = run("drive " + config + " -o " + temporary("table-special.csv"));
+    INFO(result.output);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains("table-special.toml:") && Contains("test.file") &&
+                                  Contains(found) && Contains(path));
+  }
+  std::filesystem::remove(fifo);
 }
