@@ -16,9 +16,6 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace shearband;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  // A table file named in the input is read from the working folder; a device or FIFO there
-  // could block, so the harness refuses the key rather than follow it anywhere.
-  if (text.find("/dev/") != std::string_view::npos) return 0;
   try {
     Config config = Config::from_string(text, "fuzz.toml");
     ConfigSection material = config.section("material");
