@@ -20,10 +20,11 @@ int root(std::vector<int>& parent, int i) {
 }
 
 void check_frame(const DepositFrame& frame) {
-  if (!(frame.spacing > 0.0) || !(frame.link_factor > 0.0))
-    throw InputError("deposit measures: expected dx > 0 and link factor > 0, found dx = " +
-                     std::to_string(frame.spacing) +
-                     ", link factor = " + std::to_string(frame.link_factor));
+  if (!(frame.spacing > 0.0) || !(frame.link_factor > 0.0) || !(frame.thickness >= 0.0))
+    throw InputError(
+        "deposit measures: expected dx > 0, link factor > 0 and thickness >= 0, found dx = " +
+        std::to_string(frame.spacing) + ", link factor = " + std::to_string(frame.link_factor) +
+        ", thickness = " + std::to_string(frame.thickness));
 }
 
 }  // namespace
@@ -99,6 +100,20 @@ std::vector<ProfilePoint> surface_profile(const std::vector<Point>& positions,
   return profile;
 }
 
+double surface_crossing(const std::vector<ProfilePoint>& profile, double thickness, int direction) {
+  const long n = static_cast<long>(profile.size());
+  const long step = direction > 0 ? 1 : -1;
+  // Walked from the far end back towards the wall, the first point that high is the furthest.
+  for (long k = direction > 0 ? n - 1 : 0; k >= 0 && k < n; k -= step) {
+    if (!(profile[k].height >= thickness)) continue;
+    const long beyond = k + step;
+    if (beyond < 0 || beyond >= n) return profile[k].x;
+    const ProfilePoint &a = profile[k], &b = profile[beyond];
+    return a.x + (b.x - a.x) * (a.height - thickness) / (a.height - b.height);
+  }
+  return NAN;
+}
+
 namespace {
 
 // The measures of `deposit` (indices into positions), spreading as frame.direction says.
@@ -126,6 +141,11 @@ CollapseMeasures measures_of(const std::vector<Point>& positions, const std::vec
   const ProfilePoint& nearest =
       frame.direction > 0 ? measures.profile.front() : measures.profile.back();
   if (std::abs(nearest.x - frame.wall_x) < frame.spacing) measures.height_at_wall = nearest.height;
+  if (frame.thickness > 0.0) {
+    const double x = surface_crossing(measures.profile, frame.thickness, frame.direction);
+    measures.front_at_thickness = frame.direction > 0 ? x - frame.wall_x : frame.wall_x - x;
+    measures.runout_at_thickness = measures.front_at_thickness - initial_width;
+  }
   return measures;
 }
 

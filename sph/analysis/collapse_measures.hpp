@@ -11,8 +11,15 @@
 // A particle stands for a cell of side dx, so positions are measured at the cell's outer edge:
 // the front is the largest x + dx/2, heights are y + dx/2 - floor. An undeformed column of
 // width L0 and height H0 on the lattice then has front L0, run-out 0 and final height H0.
+//
+// The front at a thickness t: the last particle's position follows a tip one to three particles
+// thick and does not converge with dx, while where the final surface comes down through a fixed
+// height does (docs/slopes.md, "Run-out against the particle spacing: flow rule, initial stress
+// and kernel support (measured)"). It is read on the surface profile, linear between the centres
+// of consecutive columns, as scripts/column-collapse-runout-study.sh reads it, so the two agree.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +36,7 @@ struct DepositFrame {
   double floor = 0.0;        // y of the ground
   double link_factor = 1.5;  // clustering distance in dx
   int direction = 1;         // +1: spreading towards +x from wall_x; -1: towards -x
+  double thickness = 0.0;    // height above the floor of the front at a thickness; 0: not read
 };
 
 // Indices of the largest cluster (ties: the one holding the lowest index), ascending.
@@ -45,11 +53,20 @@ std::vector<ProfilePoint> surface_profile(const std::vector<Point>& positions,
                                           const std::vector<int>& members,
                                           const DepositFrame& frame);
 
+// The x at which a profile (ascending x) last comes down through `thickness` going in
+// `direction`: from the furthest point at least that high, linear towards the next point
+// beyond it, or that point's x when none is beyond. NaN when no point is that high.
+double surface_crossing(const std::vector<ProfilePoint>& profile, double thickness, int direction);
+
 struct CollapseMeasures {
   double front = 0.0;           // furthest cell edge of the deposit from wall_x
   double runout = 0.0;          // front - initial width (issue 17, DESIGN.md §4 `runout`)
   double final_height = 0.0;    // highest point of the deposit above the floor (`final_height`)
   double height_at_wall = 0.0;  // height of the column next to the wall
+  // The front where the surface comes down through frame.thickness, from wall_x, and that minus
+  // the initial width; NaN when the deposit is nowhere that thick or the thickness is not read.
+  double front_at_thickness = NAN;
+  double runout_at_thickness = NAN;
   std::size_t deposit_count = 0, ejected_count = 0;
   int direction = 1;  // the frame's: +1 spreading towards +x, -1 towards -x
   std::vector<ProfilePoint> profile;

@@ -4,6 +4,7 @@
 // x = width that is gone at t = 0, slumping under gravity without damping, run by run_general.
 // Its [geometry], [floor] and [loading] keys build the general description; summary.json keeps
 // the column's keys (runout, runout_ratio = Delta L / L0, final_height, height_at_wall, the
+// front where the surface comes down through [analysis] runout_thickness, by default H0/5, the
 // energy budget), history.csv the column's columns, free_surface_profile.csv the final surface.
 #include <cmath>
 #include <iomanip>
@@ -119,6 +120,7 @@ GeneralSpec read_spec(Config& config) {
   spec.runout_reference = g.width;
   spec.front_reference = channel_laws(g);
   spec.rest = read_rest_settings(config, spec.physics, g.height);
+  spec.runout_thickness = read_runout_thickness(config, g.height);
   spec.snapshots = read_snapshots(config);
   spec.run = RunSettings::read(config);
   config.reject_unknown();

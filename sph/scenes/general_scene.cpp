@@ -76,6 +76,14 @@ void read_general_analysis(Config& config, GeneralSpec& spec, double height) {
   }
   spec.band_fraction = section.number_or("band_fraction", spec.band_fraction, Range::open(0, 1));
   spec.rest = read_rest_settings(config, spec.physics, height);
+  spec.runout_thickness = read_runout_thickness(config, height);
+}
+
+double read_runout_thickness(Config& config, double height) {
+  // Finite: an infinite thickness would be written to the summary, and fail the run there.
+  return config.section_or_empty("analysis")
+      .number_or("runout_thickness", height / 5.0,
+                 Range::open(0.0, std::numeric_limits<double>::infinity()));
 }
 
 analysis::RestSettings read_rest_settings(Config& config, const PhysicsSettings& physics,
@@ -301,6 +309,14 @@ class GeneralScene final : public Scene<2> {
     }
     summary["runout_direction"] = measures_.direction > 0 ? "+x" : "-x";
     summary["front"] = measures_.front;
+    // null, as an unconverged factor of safety, when the deposit is nowhere that thick: a NaN
+    // would fail the run (run_loop.cpp).
+    const auto defined = [](double value) {
+      return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+    };
+    summary["runout_thickness"] = spec_.runout_thickness;
+    summary["front_at_thickness"] = defined(measures_.front_at_thickness);
+    summary["runout_at_thickness"] = defined(measures_.runout_at_thickness);
     summary["final_height"] = measures_.final_height;
     summary["height_at_wall"] = measures_.height_at_wall;
     summary["deposit_particles"] = measures_.deposit_count;
@@ -396,6 +412,7 @@ class GeneralScene final : public Scene<2> {
   analysis::DepositFrame frame() const {
     analysis::DepositFrame frame;
     frame.spacing = spec_.physics.spacing;
+    frame.thickness = spec_.runout_thickness;
     return frame;
   }
   // The main deposit spreading from its extent at t = 0 towards +x or -x, whichever edge has

@@ -75,6 +75,8 @@ struct GeneralSpec {
   nlohmann::json preset_keys = nlohmann::json::object();
   double runout_reference = 0.0;
   FrontReference front_reference;
+  // The height above the floor at which the deposit's front is also read (`front_at_thickness`).
+  double runout_thickness = 0.0;
 };
 
 // The [analysis] keys the general scene and its presets share (spec.physics read before);
@@ -84,6 +86,9 @@ void read_general_analysis(Config& config, GeneralSpec& spec, double height);
 // `height` is the soil's, whose free-fall time sqrt(height / g) is the default window.
 analysis::RestSettings read_rest_settings(Config& config, const PhysicsSettings& physics,
                                           double height);
+// [analysis] runout_thickness (m, positive): by default a fifth of `height`, the soil's, where the
+// run-out study read a deposit's body (docs/slopes.md).
+double read_runout_thickness(Config& config, double height);
 // [output] snapshots: increasing non-negative times.
 std::vector<double> read_snapshots(Config& config);
 

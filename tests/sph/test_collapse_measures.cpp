@@ -182,3 +182,99 @@ TEST_CASE("a deposit spreading towards -x measures as its mirror image towards +
   CHECK(still.direction == 1);  // no advance either way: +x
   CHECK_THAT(still.runout, WithinAbs(0.0, 1e-12));
 }
+
+namespace {
+// Columns k = 0, 1, ... of n[k] particles stacked from the floor on a lattice of spacing dx.
+std::vector<Point> stacked_columns(const std::vector<int>& n, double dx) {
+  std::vector<Point> positions;
+  for (std::size_t k = 0; k < n.size(); ++k)
+    for (int j = 0; j < n[k]; ++j) positions.emplace_back((k + 0.5) * dx, (j + 0.5) * dx);
+  return positions;
+}
+}  // namespace
+
+TEST_CASE("front at a thickness: a triangular surface is crossed where its line is that high") {
+  // The surface h(x) = 0.1 (0.3 - x) / 0.3 sampled at column centres: linear interpolation
+  // between samples of a line is the line, so the crossing of t is x = 0.3 - 3 t (0.24 m for
+  // 20 mm, 0.18 m for 40 mm), and its mirror image x -> 0.6 - x read towards -x.
+  const double dx = 0.01;
+  std::vector<ProfilePoint> profile, mirrored;
+  for (int k = 0; k < 30; ++k) {
+    const double x = (k + 0.5) * dx;
+    profile.push_back({x, 0.1 * (0.3 - x) / 0.3});
+  }
+  for (auto p = profile.rbegin(); p != profile.rend(); ++p)
+    mirrored.push_back({0.6 - p->x, p->height});
+  CHECK_THAT(surface_crossing(profile, 0.02, 1), WithinAbs(0.24, 1e-12));
+  CHECK_THAT(surface_crossing(profile, 0.04, 1), WithinAbs(0.18, 1e-12));
+  CHECK_THAT(surface_crossing(mirrored, 0.02, -1), WithinAbs(0.36, 1e-12));
+  CHECK_THAT(surface_crossing(mirrored, 0.04, -1), WithinAbs(0.42, 1e-12));
+  // Higher than the peak (0.1 (0.3 - 0.005) / 0.3 = 0.0983 m): nowhere that thick.
+  CHECK(std::isnan(surface_crossing(profile, 0.099, 1)));
+  CHECK(std::isnan(surface_crossing({}, 0.02, 1)));
+}
+
+TEST_CASE("front at a thickness: the furthest crossing, past a dip, and a blunt end") {
+  // Heights 50, 30, 10, 10, 30, 10 mm at x = 5, 15, ..., 55 mm: 20 mm is crossed three times;
+  // the furthest is between the hump at 45 mm (30 mm high) and 55 mm (10 mm), half way: 50 mm.
+  const std::vector<ProfilePoint> dip = {{0.005, 0.05}, {0.015, 0.03}, {0.025, 0.01},
+                                         {0.035, 0.01}, {0.045, 0.03}, {0.055, 0.01}};
+  CHECK_THAT(surface_crossing(dip, 0.02, 1), WithinAbs(0.050, 1e-12));
+  // Read towards -x the furthest point 20 mm high is the one at 5 mm, with nothing beyond it.
+  CHECK_THAT(surface_crossing(dip, 0.02, -1), WithinAbs(0.005, 1e-12));
+  // A last column at least t high has no column beyond to interpolate to: its centre, as the
+  // run-out study's level_crossing gives (scripts/column-collapse-runout-study.sh).
+  const std::vector<ProfilePoint> blunt = {{0.005, 0.05}, {0.015, 0.04}};
+  CHECK_THAT(surface_crossing(blunt, 0.02, 1), WithinAbs(0.015, 1e-12));
+}
+
+TEST_CASE(
+    "front at a thickness: a trapezoid's face, a thin tongue beyond it moves only the front") {
+  // dx = 10 mm, columns of 6 particles to x = 0.1 m (top 60 mm), a face of 5, 4, 3, 2 particles
+  // (tops 50, 40, 30, 20 mm at centres 105, 115, 125, 135 mm), then a tongue one particle thick
+  // to x = 0.3 m. By hand: 25 mm lies between 30 mm at 125 mm and 20 mm at 135 mm, half way:
+  // 130 mm; 45 mm between 50 at 105 and 40 at 115 mm: 110 mm. The initial width is 0.1 m.
+  const double dx = 0.01, width = 0.1;
+  std::vector<int> n(30, 1);
+  for (int k = 0; k < 10; ++k) n[k] = 6;
+  for (int k = 10; k < 14; ++k) n[k] = 15 - k;
+  DepositFrame frame{dx};
+  frame.thickness = 0.025;
+  std::vector<Point> positions = stacked_columns(n, dx);
+  const CollapseMeasures m = measure_collapse(positions, width, frame);
+  CHECK_THAT(m.front, WithinAbs(0.3, 1e-12));
+  CHECK_THAT(m.front_at_thickness, WithinAbs(0.130, 1e-12));
+  CHECK_THAT(m.runout_at_thickness, WithinAbs(0.030, 1e-12));
+  frame.thickness = 0.045;
+  CHECK_THAT(measure_collapse(positions, width, frame).front_at_thickness, WithinAbs(0.110, 1e-12));
+  // Ten more tongue particles: the last-particle front moves by 0.1 m, the body's does not.
+  frame.thickness = 0.025;
+  for (int k = 30; k < 40; ++k) positions.emplace_back((k + 0.5) * dx, 0.5 * dx);
+  const CollapseMeasures longer = measure_collapse(positions, width, frame);
+  CHECK_THAT(longer.front, WithinAbs(0.4, 1e-12));
+  CHECK_THAT(longer.front_at_thickness, WithinAbs(0.130, 1e-12));
+  // The mirror image x -> 0.5 - x spreading towards -x from its extent [0.4, 0.5]: the same
+  // lengths, measured from the wall at 0.5.
+  std::vector<Point> backward;
+  for (const Point& p : positions) backward.emplace_back(0.5 - p.x(), p.y());
+  const CollapseMeasures minus = measure_spreading(backward, 0.5 - width, 0.5, frame);
+  CHECK(minus.direction == -1);
+  CHECK_THAT(minus.front_at_thickness, WithinAbs(0.130, 1e-12));
+  CHECK_THAT(minus.runout_at_thickness, WithinAbs(0.030, 1e-12));
+}
+
+TEST_CASE("front at a thickness: a deposit lower than the thickness, or none asked for, is NaN") {
+  // Three particles high (cell tops 30 mm): nowhere 40 mm thick.
+  const double dx = 0.01;
+  const std::vector<Point> positions = stacked_columns(std::vector<int>(20, 3), dx);
+  DepositFrame frame{dx};
+  frame.thickness = 0.04;
+  const CollapseMeasures low = measure_collapse(positions, 0.1, frame);
+  CHECK_THAT(low.runout, WithinAbs(0.1, 1e-12));  // the last-particle front is defined
+  CHECK(std::isnan(low.front_at_thickness));
+  CHECK(std::isnan(low.runout_at_thickness));
+  frame.thickness = 0.0;
+  CHECK(std::isnan(measure_collapse(positions, 0.1, frame).front_at_thickness));
+  frame.thickness = -0.01;
+  CHECK_THROWS_AS(measure_collapse(positions, 0.1, frame), InputError);
+}

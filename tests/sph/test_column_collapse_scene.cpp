@@ -56,6 +56,14 @@ TEST_CASE("column-collapse scene: the Bui et al. (2008) column through shearband
   CHECK(runout > 0.25 * width);
   CHECK(runout < 1.8 * a * width);
   CHECK(summary["front"].get<double>() == Approx(width + runout).epsilon(1e-12));
+  // The front at a thickness, by default H0/5 (docs/slopes.md): where the surface comes down
+  // through 20 mm, behind the last particle and past the gate.
+  CHECK(summary["runout_thickness"].get<double>() == Approx(height / 5).epsilon(1e-12));
+  REQUIRE(summary["front_at_thickness"].is_number());
+  const double body = summary["front_at_thickness"].get<double>();
+  CHECK(body > width);
+  CHECK(body <= summary["front"].get<double>());
+  CHECK(summary["runout_at_thickness"].get<double>() == Approx(body - width).margin(1e-12));
   // Mass: the lattice fills the column exactly (rho W H), and no particle is lost.
   CHECK(summary["initial_mass"].get<double>() == Approx(2650.0 * width * height).epsilon(1e-12));
   CHECK(summary["final_mass"] == summary["initial_mass"]);
@@ -70,6 +78,17 @@ TEST_CASE("column-collapse scene: the Bui et al. (2008) column through shearband
   const long lines = std::count(profile.begin(), profile.end(), '\n') - 1;
   CHECK(lines >= std::lround(width / dx));
   CHECK(lines <= std::lround(summary["front"].get<double>() / dx));
+  // On the profile written: every column beyond the crossing is lower than 20 mm, and the
+  // column within dx before it is at least that high.
+  std::istringstream rows(profile.substr(profile.find('\n') + 1));
+  bool high_before = false;
+  for (std::string row; std::getline(rows, row);) {
+    const double x = std::stod(row.substr(0, row.find(','))),
+                 y = std::stod(row.substr(row.find(',') + 1));
+    if (x > body) CHECK(y < 0.2 * height);
+    if (x <= body && x > body - dx && y >= 0.2 * height) high_before = true;
+  }
+  CHECK(high_before);
 
   // The run loop's test stop half way, then --resume: the same summary and history.
   const long steps = summary["steps"].get<long>();
@@ -84,7 +103,8 @@ TEST_CASE("column-collapse scene: the Bui et al. (2008) column through shearband
   const nlohmann::json finished = testing::run_file(kExample, quiet, options);
   CHECK(finished["status"] == "finished");
   CHECK(finished["resumed_at_step"].get<long>() == steps / 2 + 3);
-  for (const char* key : {"runout", "final_height", "front", "max_displacement", "energy_rise"}) {
+  for (const char* key : {"runout", "final_height", "front", "front_at_thickness",
+                          "max_displacement", "energy_rise"}) {
     INFO(key);
     CHECK(finished[key].get<double>() == summary[key].get<double>());
   }
@@ -212,7 +232,7 @@ TEST_CASE("column-collapse scene: the run stops at rest with the run-out of the 
         contents(resting + "/free_surface_profile.csv"));
 }
 
-TEST_CASE("column-collapse scene: bad at-rest keys exit 2 naming key, expected and found") {
+TEST_CASE("column-collapse scene: bad [analysis] keys exit 2 naming key, expected and found") {
   const std::string folder = testing::output_folder("collapse_rest_bad");
   struct Bad {
     const char* assignment;
@@ -226,7 +246,10 @@ TEST_CASE("column-collapse scene: bad at-rest keys exit 2 naming key, expected a
       {"analysis.rest_window=-0.1", "rest_window", "expected", "-0.1"},
       {"analysis.rest_deposit_change=0", "rest_deposit_change", "expected", "0"},
       {"analysis.stop_at_rest=\\\"yes\\\"", "stop_at_rest", "expected", "yes"},
-      {"analysis.rest_windw=0.1", "rest_windw", "did you mean", "rest_window"}};
+      {"analysis.rest_windw=0.1", "rest_windw", "did you mean", "rest_window"},
+      {"analysis.runout_thickness=0", "runout_thickness", "expected", "0"},
+      {"analysis.runout_thickness=-0.02", "runout_thickness", "expected", "-0.02"},
+      {"analysis.runout_thicknes=0.02", "runout_thicknes", "did you mean", "runout_thickness"}};
   for (const Bad& bad : cases) {
     INFO(bad.assignment);
     std::filesystem::remove_all(folder);
@@ -239,4 +262,21 @@ TEST_CASE("column-collapse scene: bad at-rest keys exit 2 naming key, expected a
     CHECK(run.output.find(bad.found) != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(folder + "/summary.json"));
   }
+}
+
+TEST_CASE("column-collapse scene: a thickness the deposit never reaches is written as null") {
+  // 0.15 m is above the 0.1 m column: no column of the profile is that high, at any time.
+  sph::RunOptions options;
+  options.directory = testing::output_folder("collapse_thickness_null");
+  std::filesystem::remove_all(options.directory);
+  const nlohmann::json summary =
+      testing::run_file(kExample,
+                        {"sph.spacing=0.01", "loading.duration=0.01", "output.frames=0",
+                         "output.plots=false", "analysis.runout_thickness=0.15"},
+                        options);
+  REQUIRE(summary["status"] == "finished");
+  CHECK(summary["runout_thickness"].get<double>() == 0.15);
+  CHECK(summary["front_at_thickness"].is_null());
+  CHECK(summary["runout_at_thickness"].is_null());
+  CHECK(summary["runout"].is_number());
 }

@@ -371,8 +371,10 @@ TEST_CASE("general scene: the column's description gives the column-collapse pre
   const nlohmann::json general = run(general_column(false), "general_column");
   CHECK(general["status"] == "finished");
   CHECK(general["steps"] == preset["steps"]);
+  // runout_thickness: H0/5 of the column, and a fifth of the general region's height, 0.1 m.
   for (const char* key : {"runout", "front", "final_height", "height_at_wall", "max_displacement",
-                          "final_mass", "energy_rise", "released_potential_energy"}) {
+                          "final_mass", "energy_rise", "released_potential_energy",
+                          "runout_thickness", "front_at_thickness", "runout_at_thickness"}) {
     INFO(key);
     CHECK(general[key].get<double>() == preset[key].get<double>());
   }
@@ -401,8 +403,8 @@ TEST_CASE("general scene: a column released towards -x runs out as far as its mi
   INFO("runout +x " << plus["runout"] << ", -x " << minus["runout"]);
   CHECK(plus["runout"].get<double>() > 0.25 * 0.2);
   CHECK(minus["steps"] == plus["steps"]);
-  for (const char* key :
-       {"runout", "front", "final_height", "height_at_wall", "max_displacement"}) {
+  for (const char* key : {"runout", "front", "final_height", "height_at_wall", "max_displacement",
+                          "front_at_thickness", "runout_at_thickness"}) {
     INFO(key);
     CHECK(minus[key].get<double>() == Approx(plus[key].get<double>()).margin(1e-9 * dx));
   }
@@ -486,6 +488,9 @@ TEST_CASE("general scene: bad input is refused before any work, naming file, lin
   // An unknown key inside a region's material table.
   refused(replaced(kTwoLayers, "E = 20.0e6", "E = 20.0e6\nYoung = 3"),
           {"bad.toml:", "region[1].material.Young", "unknown key"});
+  // The thickness of the front at a thickness is a height: positive.
+  refused(replaced(kTwoLayers, "duration = 0.002", "duration = 0.002\nrunout_thickness = -0.1"),
+          {"bad.toml:", "runout_thickness", "expected", "-0.1"});
 }
 
 TEST_CASE("general scene: CSV rows are checked with their file and line") {

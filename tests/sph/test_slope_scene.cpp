@@ -49,6 +49,14 @@ TEST_CASE("slope scene: the Griffiths & Lane slope stands at full strength and r
   CHECK(summary["max_displacement"].get<double>() < settlement);
   CHECK(summary["control_displacement"].get<double>() < settlement);
   CHECK(std::abs(summary["runout"].get<double>()) < 0.5);  // under half a cell: nothing ran out
+  // The front at a fifth of the slope's height, 2 m: on the 1:2 face from (12, 10) to (32, 0),
+  // 2 m high at x = 28 m, to a cell; its run-out is from the same initial width as `runout`'s.
+  CHECK(summary["runout_thickness"].get<double>() == Approx(2.0).epsilon(1e-12));
+  CHECK(summary["front_at_thickness"].get<double>() == Approx(28.0).margin(1.0));
+  CHECK(summary["front"].get<double>() - summary["runout"].get<double>() ==
+        Approx(summary["front_at_thickness"].get<double>() -
+               summary["runout_at_thickness"].get<double>())
+            .margin(1e-9));
 
   // Stopped in the free stage (the damped stage's end state is the scene's checkpoint state)
   // and resumed: the same history.
