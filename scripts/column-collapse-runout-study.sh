@@ -14,9 +14,12 @@
 # x_10mm_m, x_20mm_m, x_40mm_m: where the final free surface (free_surface_profile.csv, the
 # main deposit) last comes down through a height of 10, 20 and 40 mm, linear between column
 # centres; the experiment's surface (docs/data/bui2008-experiment-surface.csv) gives 0.368,
-# 0.314 and 0.227 m. The table's row "experiment" holds those, with the experiment's run-out
-# (last digitised point 0.442 m minus the width) and its height at the wall (first point), and
-# the failure line's fit of docs/validation.md (33.0 deg, foot 0.179 m).
+# 0.314 and 0.227 m. x_20mm_m is the summary's `front_at_thickness` at its default thickness
+# H0/5 (sph/analysis/collapse_measures.hpp, the same definition); it is recomputed here so that
+# the 10 and 40 mm levels and runs kept from before the key existed come out of one path. The
+# table's row "experiment" holds those, with the experiment's run-out (last digitised point
+# 0.442 m minus the width) and its height at the wall (first point), and the failure line's fit
+# of docs/validation.md (33.0 deg, foot 0.179 m).
 #
 # Usage: scripts/column-collapse-runout-study.sh [build-dir] [variant ...]
 #   variants (default: all of them, in this order):
