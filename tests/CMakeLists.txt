@@ -1,4 +1,6 @@
 include(Catch)
+set(SHEARBAND_TEST_TEMPORARY_DIR ${CMAKE_BINARY_DIR}/test-temporary)
+file(MAKE_DIRECTORY ${SHEARBAND_TEST_TEMPORARY_DIR})
 # One test executable per layer, mirroring the source folders.
 function(shearband_test_layer name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -14,9 +16,12 @@ function(shearband_test_layer name)
   add_dependencies(test_${name} shearband)
   # One thread per test: ctest runs tests side by side on a shared machine, where threads that
   # wait for each other at every loop are slower than one (docs/sph.md, Threads); a test of the
-  # thread count sets it in its scene file.
+  # thread count sets it in its scene file. The tests' outputs go to a temporary folder of this
+  # build (TMPDIR, which temp_directory_path reads), so that two builds' test runs at once never
+  # write into each other's folders.
   catch_discover_tests(test_${name} TEST_PREFIX "${name}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+    PROPERTIES ENVIRONMENT
+    "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;TMPDIR=${SHEARBAND_TEST_TEMPORARY_DIR}")
 endfunction()
 
 shearband_test_layer(models shearband_models shearband_pointwise shearband_config)
