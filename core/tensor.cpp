@@ -79,7 +79,61 @@ Invariants invariants(const Vector6& mandel) {
   return result;
 }
 
+namespace {
+
+// The columns of `vectors` ordered by descending value, made right-handed.
+Spectral sorted_spectral(const Vector3& values, const Matrix3& vectors, const int (&order)[3]) {
+  Spectral result;
+  for (int i = 0; i < 3; ++i) {
+    result.values(i) = values(order[i]);
+    result.vectors.col(i) = vectors.col(order[i]);
+  }
+  if (result.vectors.determinant() < 0.0) result.vectors.col(2) *= -1.0;
+  return result;
+}
+
+// A tensor with no out-of-plane shear (every plane-strain state) has e_z as an eigenvector and
+// the in-plane block's eigenpairs in closed form: lambda = m +- r with r = sqrt(d^2 + c^2)
+// computed from the block's half difference d and shear c directly, so the values are accurate
+// to round-off of |sigma| also where they nearly coincide (the 3x3 closed form loses half the
+// digits there), and the direction's cosine and sine come from the double angle without
+// cancellation. About a fifth of the 3x3 solver's work.
+Spectral plane_spectral_decomposition(const Vector6& mandel) {
+  const double centre = 0.5 * (mandel(0) + mandel(1));
+  const double half_difference = 0.5 * (mandel(0) - mandel(1));
+  const double shear = mandel(5) * std::sqrt(0.5);  // Mandel: sqrt(2) sigma_xy
+  const double radius = std::sqrt(half_difference * half_difference + shear * shear);
+  double cosine = 1.0, sine = 0.0;  // of the major in-plane direction's angle to x
+  if (radius > 0.0) {
+    const double cos_double = half_difference / radius, sin_double = shear / radius;
+    if (cos_double >= 0.0) {
+      cosine = std::sqrt(0.5 * (1.0 + cos_double));
+      sine = sin_double / (2.0 * cosine);
+    } else {
+      sine = std::copysign(std::sqrt(0.5 * (1.0 - cos_double)), sin_double);
+      cosine = sin_double / (2.0 * sine);
+    }
+  }
+  const Vector3 values(centre + radius, centre - radius, mandel(2));
+  Matrix3 vectors;
+  vectors << cosine, -sine, 0.0,  //
+      sine, cosine, 0.0,          //
+      0.0, 0.0, 1.0;
+  static constexpr int kOutOfPlaneFirst[3] = {2, 0, 1}, kOutOfPlaneMiddle[3] = {0, 2, 1},
+                       kOutOfPlaneLast[3] = {0, 1, 2};
+  if (values(2) > values(0)) return sorted_spectral(values, vectors, kOutOfPlaneFirst);
+  if (values(2) > values(1)) return sorted_spectral(values, vectors, kOutOfPlaneMiddle);
+  return sorted_spectral(values, vectors, kOutOfPlaneLast);
+}
+
+bool without_out_of_plane_shear(const Vector6& mandel) {
+  return mandel(3) == 0.0 && mandel(4) == 0.0;
+}
+
+}  // namespace
+
 Spectral spectral_decomposition(const Vector6& mandel) {
+  if (without_out_of_plane_shear(mandel)) return plane_spectral_decomposition(mandel);
   Eigen::SelfAdjointEigenSolver<Matrix3> solver;
   solver.computeDirect(tensor_from_mandel(mandel));
   // Eigen returns ascending order; the models want sigma_1 >= sigma_2 >= sigma_3.
@@ -93,6 +147,7 @@ Spectral spectral_decomposition(const Vector6& mandel) {
 }
 
 Spectral spectral_decomposition_accurate(const Vector6& mandel) {
+  if (without_out_of_plane_shear(mandel)) return plane_spectral_decomposition(mandel);
   Eigen::SelfAdjointEigenSolver<Matrix3> solver(tensor_from_mandel(mandel));
   Spectral result;
   for (int i = 0; i < 3; ++i) {

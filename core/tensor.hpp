@@ -81,15 +81,18 @@ Invariants invariants(const Vector6& mandel);
 // J2 <= (relative_floor * |sigma|)^2, and then theta = 0 is returned.
 double lode_angle(double J2, double J3, double scale_squared = 0.0);
 
-// Spectral decomposition of a symmetric 3x3 tensor with Eigen's closed-form solver. Values are
-// sorted descending (sigma_1 >= sigma_2 >= sigma_3 with tension positive); columns of vectors are
-// the matching unit eigenvectors, a right-handed orthonormal basis.
+// Spectral decomposition of a symmetric 3x3 tensor with Eigen's closed-form solver, or, for a
+// tensor without out-of-plane shear (mandel(3) = mandel(4) = 0: plane strain), the in-plane
+// closed form, accurate to round-off also at repeated values. Values are sorted descending
+// (sigma_1 >= sigma_2 >= sigma_3 with tension positive); columns of vectors are the matching
+// unit eigenvectors, a right-handed orthonormal basis.
 struct Spectral {
   Vector3 values;
   Matrix3 vectors;
 };
 Spectral spectral_decomposition(const Vector6& mandel);
-// The same result from Eigen's iterative (QL) solver, whose eigenvalues are accurate to
+// The same result from Eigen's iterative (QL) solver (the in-plane closed form without
+// out-of-plane shear), whose eigenvalues are accurate to
 // round-off of |sigma| also at (near) repeated eigenvalues, where the closed form above loses up
 // to half the digits (errors of order sqrt(eps) |sigma|). For the rate form that the reference
 // integrates: its edge and apex surfaces are differences of nearly equal eigenvalues.

@@ -130,6 +130,27 @@ PrincipalReturn return_to_planes(const MohrCoulombParameters& parameters, const 
     }
     const Vector3 deviatoric = plastic - Vector3::Constant(plastic.sum() / 3.0);
     x(M) = kappa_old + std::sqrt(2.0 / 3.0 * deviatoric.squaredNorm());
+    // Without softening the start is the return; its check, the first iteration below, only
+    // confirms the residual. The same bits as that iteration's exit, without its Jacobian.
+    if (!parameters.softening && !linearise) {
+      Vector3 stress = trial;
+      for (int i = 0; i < M; ++i)
+        stress -= x(i) * (stiffness * plane_gradient(planes[i], s.sin_dilation));
+      bool small = stress.allFinite() && std::isfinite(x(M));
+      for (int j = 0; j < M; ++j) {
+        const double residual = plane_gradient(planes[j], s.sin_friction).dot(stress) -
+                                2.0 * s.cohesion * s.cos_friction;
+        small = small && std::abs(residual) <= kNewtonTolerance * scale;
+      }
+      if (small) {
+        result.stress = stress;
+        result.plastic_strain = plastic;
+        for (int i = 0; i < M; ++i) result.multipliers[i] = x(i);
+        result.kappa = x(M);
+        result.converged = true;
+        return result;
+      }
+    }
   }
 
   MatrixX jacobian;

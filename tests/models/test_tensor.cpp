@@ -1,8 +1,13 @@
 // Tensor toolkit: conversions, invariants, Lode angle and spectral decomposition, checked against
 // hand-computed values and round trips, including the degenerate states.
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <utility>
 
 #include "core/tensor.hpp"
 #include "models/elasticity.hpp"
@@ -134,6 +139,60 @@ TEST_CASE("Spectral decomposition and reconstruction") {
       const Spectral s = spectral_decomposition(sigma);
       CHECK((s.vectors.transpose() * s.vectors - Matrix3::Identity()).norm() < 1e-12);
       CHECK((reconstruct(s.values, s.vectors) - sigma).norm() <= 1e-12 * (1.0 + sigma.norm()));
+    }
+  }
+}
+
+// States without out-of-plane shear take the in-plane closed form: the expectation is the
+// constructed tensor's own eigenpairs, and Eigen's iterative (QL) solver on the same tensor.
+TEST_CASE("Spectral decomposition of plane-strain states") {
+  const auto plane_state = [](double major, double minor, double out_of_plane, double angle) {
+    const Matrix3 r = Eigen::AngleAxisd(angle, Vector3::UnitZ()).toRotationMatrix();
+    Vector6 sigma = reconstruct(Vector3(major, minor, out_of_plane), r);
+    sigma(3) = sigma(4) = 0.0;  // exact zeros, as plane strain keeps them
+    return std::make_pair(sigma, r);
+  };
+  SECTION("known eigenpairs in every order of the out-of-plane value") {
+    for (double out_of_plane : {20.0, -10.0, -70.0, -50.0, -3.0}) {
+      for (double angle : {0.0, 0.3, -1.2, 2.0, 3.1, kPi / 2, -kPi / 2, kPi / 4}) {
+        const auto [sigma, r] = plane_state(-3.0, -50.0, out_of_plane, angle);
+        const Spectral s = spectral_decomposition(sigma);
+        Vector3 expected(-3.0, -50.0, out_of_plane);
+        std::sort(expected.data(), expected.data() + 3, std::greater<double>());
+        CHECK((s.values - expected).norm() < 1e-14 * expected.norm());
+        CHECK((s.vectors.transpose() * s.vectors - Matrix3::Identity()).norm() < 1e-14);
+        CHECK_THAT(s.vectors.determinant(), WithinRel(1.0, 1e-14));
+        CHECK((reconstruct(s.values, s.vectors) - sigma).norm() < 1e-14 * sigma.norm());
+        // The major in-plane direction is the rotated x axis (up to its sign), where no other
+        // value equals it.
+        for (int i = 0; i < 3; ++i) {
+          if (s.values(i) == -3.0 && out_of_plane != -3.0) {
+            CHECK(std::abs(std::abs(s.vectors.col(i).dot(r.col(0))) - 1.0) < 1e-14);
+          }
+        }
+      }
+    }
+  }
+  SECTION("nearly repeated in-plane values keep their difference to round-off") {
+    for (double gap : {1e-4, 1e-8, 1e-12, 0.0}) {
+      const auto [sigma, r] = plane_state(-100.0 + gap * 100.0, -100.0, -300.0, 0.7);
+      const Spectral s = spectral_decomposition(sigma);
+      const double reconstructed_gap = (s.values(0) - s.values(1)) / 100.0;
+      CHECK(std::abs(reconstructed_gap - gap) < 1e-14);
+      CHECK((reconstruct(s.values, s.vectors) - sigma).norm() < 1e-14 * sigma.norm());
+    }
+  }
+  SECTION("agrees with the iterative solver on random states") {
+    std::srand(7);
+    const auto uniform = [] { return 2.0 * std::rand() / double(RAND_MAX) - 1.0; };
+    for (int trial = 0; trial < 2000; ++trial) {
+      const Vector6 sigma = mandel_from_components(
+          components(100 * uniform(), 100 * uniform(), 100 * uniform(), 0.0, 0.0, 100 * uniform()));
+      Eigen::SelfAdjointEigenSolver<Matrix3> iterative(tensor_from_mandel(sigma));
+      const Vector3 expected = iterative.eigenvalues().reverse();
+      const Spectral s = spectral_decomposition(sigma);
+      CHECK((s.values - expected).norm() < 1e-13 * sigma.norm());
+      CHECK((reconstruct(s.values, s.vectors) - sigma).norm() < 1e-14 * sigma.norm());
     }
   }
 }
