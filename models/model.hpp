@@ -100,10 +100,13 @@ class Model {
                               const StepContext& context, MaterialState& after,
                               Matrix6* tangent) const = 0;
 
-  // The same update for many points with one virtual call (SPH).
+  // The same update for many points with one virtual call (SPH). `previous_regions`, when not
+  // null, gives each point's previous region (StepContext::previous_region) in place of the
+  // context's.
   virtual void update_many(std::size_t count, const MaterialState* before,
                            const Vector6* strain_increments, const StepContext& context,
-                           MaterialState* after, UpdateReport* reports) const = 0;
+                           MaterialState* after, UpdateReport* reports,
+                           const Region* previous_regions = nullptr) const = 0;
 
   // Value of the governing yield function at a state (<= 0 admissible), in stress units. For
   // multi-surface models, the largest of the surfaces.
@@ -129,12 +132,13 @@ template <class Derived>
 class ModelBase : public Model {
  public:
   void update_many(std::size_t count, const MaterialState* before, const Vector6* strain_increments,
-                   const StepContext& context, MaterialState* after,
-                   UpdateReport* reports) const final {
+                   const StepContext& context, MaterialState* after, UpdateReport* reports,
+                   const Region* previous_regions = nullptr) const final {
     const Derived& self = static_cast<const Derived&>(*this);
+    StepContext local = context;
     for (std::size_t i = 0; i < count; ++i) {
-      reports[i] =
-          self.Derived::update(before[i], strain_increments[i], context, after[i], nullptr);
+      if (previous_regions) local.previous_region = previous_regions[i];
+      reports[i] = self.Derived::update(before[i], strain_increments[i], local, after[i], nullptr);
     }
   }
 };

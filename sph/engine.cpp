@@ -196,6 +196,7 @@ void Engine<D>::advance_state(const MaterialState* before, double dt, MaterialSt
   constexpr long kBlock = 32;
   const long blocks = (soil + kBlock - 1) / kBlock;
   failed_block_.assign(blocks, -1);
+  previous_region_.resize(soil, Region::elastic);
   SHEARBAND_PARALLEL_FOR_BLOCKS
   for (long block = 0; block < blocks; ++block) {
     const long begin = block * kBlock, end = std::min(soil, begin + kBlock);
@@ -213,11 +214,12 @@ void Engine<D>::advance_state(const MaterialState* before, double dt, MaterialSt
       if (own_suction) local.suction = suction_[run];
       materials_.model(material[run])
           .update_many(next - run, start + run, increments + (run - begin), local, after + run,
-                       reports + (run - begin));
+                       reports + (run - begin), previous_region_.data() + run);
       run = next;
     }
     for (long i = end - 1; i >= begin; --i) {
       if (!reports[i - begin].converged) failed_block_[block] = i;
+      previous_region_[i] = reports[i - begin].region;
     }
     if (nonlocal_) {
       for (long i = begin; i < end; ++i) {

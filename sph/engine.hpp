@@ -219,6 +219,10 @@ class Engine {
   // Integrator storage.
   std::vector<MaterialState> state_scratch_;
   std::vector<long> failed_block_;  // per block of advance_state: a particle that did not converge
+  // Each soil particle's region in its last update: the model tries that return first (an edge
+  // particle skips the plane return it would reject). A hint only, never a change of result, so
+  // it is neither checkpointed nor restored.
+  std::vector<Region> previous_region_;
   std::vector<double> work_scratch_;  // each particle's stress work of the step, summed in order
   std::vector<Vec> last_acceleration_;
   std::vector<double> last_density_rate_;
