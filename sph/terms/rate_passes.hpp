@@ -37,31 +37,35 @@ class RateEvaluator {
   virtual void restore(std::istream& in, std::size_t soil) = 0;
 };
 
-// The kernel and its radial derivative in one inline evaluation (the pair loops' hot spot).
+// The kernel W and its slope W'(r) / r (grad_i W_ij = slope (r_i - r_j)) in one inline
+// evaluation, the pair loops' hot spot. The slope is formed from q directly (q / r = 1 / h):
+// no division inside q < 1 (the cubic) or anywhere (Wendland), one outside it.
 struct PairKernel {
   explicit PairKernel(const Kernel& kernel)
       : cubic(kernel.type == KernelType::cubic_spline),
         inverse_h(1.0 / kernel.h),
-        alpha(cubic ? kernel.value(0.0) * 1.5 : kernel.value(0.0)) {}
-  void operator()(double r, double& value, double& derivative) const {
+        alpha(cubic ? kernel.value(0.0) * 1.5 : kernel.value(0.0)),
+        alpha_sixth(alpha / 6.0),
+        slope_inner(alpha * inverse_h * inverse_h) {}
+  void operator()(double r, double& value, double& slope) const {
     const double q = r * inverse_h;
     if (cubic) {
       if (q < 1.0) {
         value = alpha * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
-        derivative = alpha * (-2.0 * q + 1.5 * q * q) * inverse_h;
+        slope = slope_inner * (1.5 * q - 2.0);
       } else {
         const double t = 2.0 - q;
-        value = alpha * t * t * t / 6.0;
-        derivative = -alpha * 0.5 * t * t * inverse_h;
+        value = alpha_sixth * t * t * t;
+        slope = -0.5 * alpha * inverse_h * t * t / r;
       }
     } else {
       const double t = 1.0 - 0.5 * q, t3 = t * t * t;
       value = alpha * t3 * t * (2.0 * q + 1.0);
-      derivative = -5.0 * alpha * q * t3 * inverse_h;
+      slope = -5.0 * slope_inner * t3;
     }
   }
   bool cubic;
-  double inverse_h, alpha;
+  double inverse_h, alpha, alpha_sixth, slope_inner;
 };
 
 template <int D, template <int> class... Terms>
@@ -198,10 +202,9 @@ void ComposedRates<D, Terms...>::kinematic_pass(RateContext<D>& context) {
         context.set_pair_kernel(p, 0.0, 0.0);
         continue;
       }
-      const double distance = std::sqrt(distance2);
-      double value, derivative;
-      kernel(distance, value, derivative);
-      context.set_pair_kernel(p, derivative / distance, value);
+      double value, slope;
+      kernel(std::sqrt(distance2), value, slope);
+      context.set_pair_kernel(p, slope, value);
     }
     SHEARBAND_FOR
     for (long self = 0; self < soil; ++self) {
@@ -255,10 +258,14 @@ void ComposedRates<D, Terms...>::kinematic_pass(RateContext<D>& context) {
             sums, [&](auto& term, auto& own) { term.kinematic_wall_pair(context, pair, own); });
       }
       context.gradient[self] = gradient;
+      // The hooks see a copy: were the sums' address to reach a hook the compiler does not
+      // inline, they would be kept in memory through the pair loop above (a stalled load
+      // and store at every pair).
+      KinematicSums totals = sums;
       each_active_with(
-          sums, [&](auto& term, auto& own) { term.store_kinematic(context, int(self), own); });
+          totals, [&](auto& term, auto& own) { term.store_kinematic(context, int(self), own); });
       each_active_with(
-          sums, [&](auto& term, auto& own) { term.finish_kinematic(context, int(self), own); });
+          totals, [&](auto& term, auto& own) { term.finish_kinematic(context, int(self), own); });
     }
   }
 }
