@@ -83,12 +83,11 @@ template <int D>
 void Engine<D>::take_pressures_from_stage() {
   const terms::Seepage<D>& stage = *seepage_;
   const std::size_t soil = particles_.soil_count;
-  const double air = stage.parameters().air_pressure;
   context_.pore_fluid_pressure.resize(soil);
   suction_.resize(soil);
-  for (std::size_t i = 0; i < soil; ++i) {
-    context_.pore_fluid_pressure[i] =
-        shearband::pore_fluid_pressure(stage.saturation()[i], stage.pressure()[i], air);
+  for (std::size_t i = 0; i < soil; ++i) {  // the particle's own p_a (flowing air)
+    context_.pore_fluid_pressure[i] = shearband::pore_fluid_pressure(
+        stage.saturation()[i], stage.pressure()[i], stage.air_pressure()[i]);
     suction_[i] = stage.suction(i);
   }
 }

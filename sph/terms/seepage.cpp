@@ -33,10 +33,16 @@ const char* hydraulic_wall_name(HydraulicWall condition) {
 
 // ---- the hydraulic laws of one particle ----
 
-HydraulicMaterial HydraulicMaterial::read(ConfigSection& material) {
+HydraulicMaterial HydraulicMaterial::read(ConfigSection& material, bool flowing_air) {
   HydraulicMaterial hydraulic;
   hydraulic.retention = read_retention_curve(material);
-  hydraulic.permeability = read_liquid_permeability(material, hydraulic.retention.law);
+  hydraulic.permeability = flowing_air
+                               ? read_permeability(material, hydraulic.retention.law)
+                               : read_liquid_permeability(material, hydraulic.retention.law);
+  if (flowing_air) {
+    hydraulic.air_density =
+        material.number_or("air_density", hydraulic.air_density, Range::positive());
+  }
   hydraulic.porosity = material.number("porosity", Range::open(0.0, 1.0));
   hydraulic.liquid_bulk_modulus =
       material.number_or("liquid_bulk_modulus", hydraulic.liquid_bulk_modulus, Range::positive());
@@ -97,6 +103,13 @@ double HydraulicMaterial::conductivity(double saturation, double porosity) const
   return permeability.liquid_at_state(saturation, effective, retention.van_genuchten.n, void_ratio);
 }
 
+double HydraulicMaterial::air_conductivity(double saturation, double porosity) const {
+  const double void_ratio = porosity / (1.0 - porosity);
+  const double effective =
+      effective_saturation(saturation, retention.saturation_min(), retention.saturation_max());
+  return permeability.air_at_state(saturation, effective, retention.van_genuchten.n, void_ratio);
+}
+
 SeepageParameters SeepageParameters::read(ConfigSection& hydraulics, ConfigSection& sph,
                                           const GravityParameters& gravity) {
   if (!(gravity.acceleration > 0.0)) {
@@ -108,9 +121,45 @@ SeepageParameters SeepageParameters::read(ConfigSection& hydraulics, ConfigSecti
       hydraulics.number_or("air_pressure", parameters.air_pressure, Range::any());
   parameters.stability_factor = hydraulics.number_or(
       "stability_factor", parameters.stability_factor, Range{0.0, 1.0, false, true});
+  parameters.air =
+      hydraulics.choice_or("air", "atmospheric", {"atmospheric", "flowing"}) == "flowing"
+          ? AirPhase::flowing
+          : AirPhase::atmospheric;
+  if (!parameters.flowing_air()) {
+    for (const char* key : {"atmospheric_pressure", "air_tolerance"}) {
+      if (hydraulics.has(key)) {
+        hydraulics.fail(key,
+                        "only a flowing air phase has it: expected it with air = "
+                        "\"flowing\", found air = \"atmospheric\"");
+      }
+    }
+  }
+  parameters.atmospheric_pressure = hydraulics.number_or(
+      "atmospheric_pressure", parameters.atmospheric_pressure, Range::positive());
+  parameters.air_tolerance =
+      hydraulics.number_or("air_tolerance", parameters.air_tolerance, Range::open(0.0, 1.0));
+  if (parameters.flowing_air() &&
+      !(parameters.air_pressure + parameters.atmospheric_pressure > 0.0)) {
+    std::ostringstream message;
+    message << std::setprecision(10) << "the ideal gas needs an absolute air pressure above 0: "
+            << "expected a gauge pressure above -" << parameters.atmospheric_pressure
+            << " Pa (atmospheric_pressure), found " << parameters.air_pressure;
+    hydraulics.fail("air_pressure", message.str());
+  }
   parameters.elevation_head = gravity.enabled;
   parameters.gravity = gravity.acceleration;
   return parameters;
+}
+
+std::string SeepageParameters::air_fingerprint(const HydraulicMaterial& material) const {
+  if (!flowing_air()) return "";
+  const Permeability& k = material.permeability;
+  std::ostringstream text;
+  text << std::setprecision(17) << " air=flowing p_atm=" << atmospheric_pressure
+       << " air_tol=" << air_tolerance << " rho_a=" << material.air_density << " kappa_a=" << k.air
+       << " b=" << k.air_exponent << " A_a=" << k.exponential.air_coefficient
+       << " b_a=" << k.exponential.air_rate;
+  return text.str();
 }
 
 // ---- the stage ----
@@ -123,6 +172,8 @@ Seepage<D>::Seepage(HydraulicMaterial material, SeepageParameters parameters,
       walls_(std::move(walls)),
       pressure_(std::move(initial_pressure)) {
   held_.assign(pressure_.size(), std::numeric_limits<double>::quiet_NaN());
+  air_pressure_.assign(pressure_.size(), parameters_.air_pressure);
+  vented_.assign(pressure_.size(), 0);
 }
 
 template <int D>
@@ -141,11 +192,14 @@ double Seepage<D>::potential(double pressure, double elevation) const {
 
 template <int D>
 void Seepage<D>::update_state(std::size_t i) {
-  const double air = parameters_.air_pressure;
+  const bool flowing = parameters_.flowing_air();
+  if (flowing && air_held(i)) air_pressure_[i] = parameters_.air_pressure;
+  const double air = air_pressure_[i];
   if (!std::isnan(held_[i])) pressure_[i] = held_[i];
   saturation_[i] = material_.retention.saturation(air - pressure_[i]);
   conductivity_[i] = material_.conductivity(saturation_[i], porosity_[i]);
   content_[i] = volume_[i] * porosity_[i] * material_.pore_content(pressure_[i], air);
+  if (flowing) set_air_state(i);
 }
 
 namespace {
@@ -212,6 +266,10 @@ void Seepage<D>::setup(const Particles<D>& particles, const std::vector<Wall<D>>
   saturation_.resize(soil);
   conductivity_.resize(soil);
   content_.resize(soil);
+  if (parameters_.flowing_air()) {
+    air_content_.resize(soil);
+    air_conductivity_.resize(soil);
+  }
   rate_.assign(soil, 0.0);
   inflow_rate_.assign(soil, 0.0);
   for (std::size_t i = 0; i < soil; ++i) {
@@ -242,10 +300,13 @@ void Seepage<D>::hold_only(const std::vector<std::size_t>& held, double pressure
   std::vector<double> next(held_.size(), std::numeric_limits<double>::quiet_NaN());
   for (std::size_t i : held) next.at(i) = pressure;
   held_ = std::move(next);
+  const bool flowing = parameters_.flowing_air();
   for (std::size_t i : held) {
     const double before = content_[i];  // unchanged for a particle held before at this pressure
+    const double air_before = flowing ? air_content_[i] : 0.0;
     update_state(i);
     inflow_ += content_[i] - before;
+    if (flowing) air_inflow_ += air_content_[i] - air_before;
   }
 }
 
@@ -349,6 +410,7 @@ void Seepage<D>::link(const Particles<D>& particles, const std::vector<Wall<D>>&
     }
   }
   link_start_[soil] = static_cast<int>(links_.size());
+  if (parameters_.flowing_air()) link_air();
   ready_ = true;
 }
 
@@ -407,8 +469,8 @@ double Seepage<D>::rates() {
     rate_[i] = volume_[i] * sum;
     inflow_rate_[i] = volume_[i] * inflow;
     if (std::isnan(held_[i]) && coefficient > 0.0) {
-      limit[i] = porosity_[i] *
-                 material_.pore_content_slope(pressure_[i], parameters_.air_pressure) / coefficient;
+      limit[i] =
+          porosity_[i] * material_.pore_content_slope(pressure_[i], air_pressure_[i]) / coefficient;
     }
   }
   double smallest = kInfinity;
@@ -433,6 +495,15 @@ void Seepage<D>::advance(double dt) {
                             conductivity = conductivity_, content = content_;
   const double inflow = inflow_;
   const long substeps = substeps_;
+  const bool flowing = parameters_.flowing_air();
+  std::vector<double> air_pressure, air_content, air_conductivity;
+  if (flowing) {
+    air_pressure = air_pressure_;
+    air_content = air_content_;
+    air_conductivity = air_conductivity_;
+  }
+  const double air_inflow = air_inflow_;
+  const long air_iterations = air_iterations_;
   auto fail = [&](const std::string& what) {
     pressure_ = pressure;
     saturation_ = saturation;
@@ -440,10 +511,16 @@ void Seepage<D>::advance(double dt) {
     content_ = content;
     inflow_ = inflow;
     substeps_ = substeps;
+    if (flowing) {
+      air_pressure_ = air_pressure;
+      air_content_ = air_content;
+      air_conductivity_ = air_conductivity;
+      air_inflow_ = air_inflow;
+      air_iterations_ = air_iterations;
+    }
     throw NumericalError(what);
   };
   const long soil = static_cast<long>(pressure_.size());
-  const double air = parameters_.air_pressure;
   double remaining = dt;
   long count = 0;
   while (remaining > 0.0) {
@@ -468,6 +545,7 @@ void Seepage<D>::advance(double dt) {
     SHEARBAND_PARALLEL_FOR
     for (long i = 0; i < soil; ++i) {
       if (!std::isnan(held_[i])) continue;
+      const double air = air_pressure_[i];
       content_[i] += h * rate_[i];
       pressure_[i] =
           material_.pressure_of(content_[i] / (volume_[i] * porosity_[i]), air, pressure_[i]);
@@ -485,6 +563,13 @@ void Seepage<D>::advance(double dt) {
               << " per pore volume (NaN, or drier than the retention curve's driest state)";
       fail(message.str());
     }
+    if (flowing) {
+      try {
+        air_step(h);
+      } catch (const NumericalError& error) {
+        fail(error.what());
+      }
+    }
     inflow_ += h * gained;
     remaining -= h;
     ++substeps_;
@@ -496,15 +581,29 @@ void Seepage<D>::change_volume(std::size_t i, double volume) {
   const double solid = volume_[i] * (1.0 - porosity_[i]);  // Eq 6.29: the grains keep their volume
   volume_[i] = volume;
   porosity_[i] = 1.0 - solid / volume;
+  const bool flowing = parameters_.flowing_air();
   if (std::isnan(held_[i])) {
-    pressure_[i] = material_.pressure_of(content_[i] / (volume_[i] * porosity_[i]),
-                                         parameters_.air_pressure, pressure_[i]);
-    saturation_[i] = material_.retention.saturation(parameters_.air_pressure - pressure_[i]);
+    const double air = air_pressure_[i];
+    pressure_[i] =
+        material_.pressure_of(content_[i] / (volume_[i] * porosity_[i]), air, pressure_[i]);
+    saturation_[i] = material_.retention.saturation(air - pressure_[i]);
     conductivity_[i] = material_.conductivity(saturation_[i], porosity_[i]);
+    if (flowing) {  // the air keeps its mass too: Boyle in the new pore air volume
+      air_conductivity_[i] = material_.air_conductivity(saturation_[i], porosity_[i]);
+      if (vented_[i]) {
+        const double before = air_content_[i];
+        set_air_state(i);
+        air_inflow_ += air_content_[i] - before;
+      } else {
+        shift_air_pressure(i, air_content_[i] / air_volume(i));
+      }
+    }
   } else {
     const double before = content_[i];
+    const double air_before = flowing ? air_content_[i] : 0.0;
     update_state(i);
     inflow_ += content_[i] - before;
+    if (flowing) air_inflow_ += air_content_[i] - air_before;
   }
 }
 
@@ -527,6 +626,14 @@ void Seepage<D>::fields(Self& self, Archive& archive) {
   archive(self.volume_, soil);
   archive(self.inflow_);
   archive(self.substeps_);
+  if (self.parameters_.flowing_air()) {  // a reader's stage has the same [hydraulics] air
+    archive(self.air_pressure_, soil);
+    archive(self.air_content_, soil);
+    archive(self.air_conductivity_, soil);
+    archive(self.vented_, soil);
+    archive(self.air_inflow_);
+    archive(self.air_iterations_);
+  }
 }
 
 template <int D>

@@ -4,11 +4,15 @@
 // hydraulic boundaries (a pressure held on chosen soil particles or on a wall, impermeable walls).
 //
 // Simplifications, and why:
-// - Passive air: p_a stays at [hydraulics] air_pressure (gauge, default 0), so Eq 6.51 reads
-//   dp_l/dt = A / (C n - n S_r / K_l) and the air balance Eq 6.50 is not solved. Thesis §6.4.1
-//   (the analytical case) and §6.4.2 take the air pressure as zero themselves, and the air's
-//   mobility kappa_a / (rho_a g) of Eq 6.36 is about 1e5 times the liquid's kappa_l / gamma_w
-//   with Table 6.3's values, so the air drains to the atmosphere long before the liquid moves.
+// - The air: [hydraulics] air = "atmospheric" (the default) holds p_a at [hydraulics]
+//   air_pressure (gauge, default 0), so Eq 6.51 reads dp_l/dt = A / (C n - n S_r / K_l) and the
+//   air balance Eq 6.50 is not solved. Thesis §6.4.1 (the analytical case) and §6.4.2 take the
+//   air pressure as zero themselves, and the air's mobility kappa_a / (rho_a g) of Eq 6.36 is
+//   about 1e5 times the liquid's kappa_l / gamma_w with Table 6.3's values, so an air phase open
+//   to the atmosphere drains long before the liquid moves. Air that cannot leave (trapped under
+//   a wetting front, behind closed walls) is air = "flowing" (seepage_air.cpp): each soil
+//   particle carries its own p_a and air content, the air balance of Eqs 6.42 and 6.50 in mass
+//   form, taken implicitly because its explicit limit is that 1e5 shorter.
 // - Mass form: each soil particle carries its liquid content Theta_i = V_i n_i S_r exp((p_l -
 //   p_a) / K_l) (its liquid mass over the reference density; Eq 6.26 integrated), whose rate is
 //   V_i times the storage terms of Eq 6.49, i.e. Eq 6.51 by the chain rule. Stepping Theta
@@ -45,9 +49,11 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <cstddef>
 #include <istream>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "config/config.hpp"
@@ -72,8 +78,12 @@ struct HydraulicMaterial {
   // incompressible, thesis §6.3) for a flow step taken with the skeleton held. 0: a rigid
   // skeleton, the seepage-only scheme of §6.4.1. docs/sph.md, The staggered scheme, says why.
   double skeleton_compressibility = 0.0;
+  // rho_a at the atmospheric pressure (kg/m3; air at 20 C), which turns kappa_a in m/s into the
+  // mobility kappa_a / (rho_a g) of Eq 6.36; read with a flowing air phase only.
+  double air_density = 1.204;
 
-  static HydraulicMaterial read(ConfigSection& material);
+  // With `flowing_air` the air keys of the permeability law too, and air_density.
+  static HydraulicMaterial read(ConfigSection& material, bool flowing_air = false);
   // The modulus of the content's pressure dependence: 1 / (1/K_l + 1/(n K_dr)), which makes the
   // saturated storage n S_r / K_l + S_r / K_dr.
   double storage_modulus() const;
@@ -86,11 +96,22 @@ struct HydraulicMaterial {
   // kappa_l of a saturation and porosity: permeability.law's (Eq 6.56 with the van Genuchten n'
   // of the curve, a constant, or Eq 6.84), with Eq 6.59's void-ratio factor.
   double conductivity(double saturation, double porosity) const;
+  // kappa_a of a saturation and porosity (Eq 6.57, a constant, or Eq 6.85, with Eq 6.60).
+  double air_conductivity(double saturation, double porosity) const;
 };
+
+// [hydraulics] air: p_a held at air_pressure, or an air phase of its own (seepage_air.cpp).
+enum class AirPhase { atmospheric, flowing };
 
 // [hydraulics]: the seepage stage's own keys, and gravity from [sph].
 struct SeepageParameters {
-  double air_pressure = 0.0;      // p_a (Pa, gauge)
+  // p_a (Pa, gauge): everywhere (atmospheric), or at the start and on the boundaries open to the
+  // air (flowing).
+  double air_pressure = 0.0;
+  AirPhase air = AirPhase::atmospheric;
+  double atmospheric_pressure = 101325.0;  // Pa: absolute = gauge + this (Eq 6.41's ideal gas)
+  // Of the air's implicit step: the conjugate-gradient residual over the air contents (2-norms).
+  double air_tolerance = 1e-10;
   double stability_factor = 0.5;  // of the positivity limit of the explicit step, in (0, 1]
   bool elevation_head = false;    // [sph] gravity
   double gravity = 9.81;          // [sph] gravity_acceleration: gamma_w = rho_l g
@@ -98,6 +119,10 @@ struct SeepageParameters {
   // (gamma_w = rho_l g turns a permeability in m/s into a mobility).
   static SeepageParameters read(ConfigSection& hydraulics, ConfigSection& sph,
                                 const GravityParameters& gravity);
+  bool flowing_air() const { return air == AirPhase::flowing; }
+  // The air keys for a scene's fingerprint: empty with atmospheric air, so that those runs keep
+  // their checkpoints.
+  std::string air_fingerprint(const HydraulicMaterial& material) const;
 };
 
 enum class HydraulicWall { impermeable, prescribed, drained };
@@ -118,8 +143,14 @@ class Seepage {
   // Pressures of the soil particles at t = 0; one condition per engine wall.
   Seepage(HydraulicMaterial material, SeepageParameters parameters,
           std::vector<double> initial_pressure, std::vector<WallHydraulics> walls);
-  // Holds soil particle i at `pressure` (rainfall on an open surface, a drained face).
+  // Holds soil particle i at `pressure` (rainfall on an open surface, a drained face); with a
+  // flowing air phase its air is held at the atmosphere ([hydraulics] air_pressure) too.
   void prescribe(std::size_t i, double pressure);
+  // Flowing air: the gauge air pressures at t = 0 (default air_pressure everywhere), before setup.
+  void set_initial_air_pressure(std::vector<double> pressure);
+  // Flowing air: holds the air of soil particle i at the atmosphere, its liquid left free (a free
+  // surface open to the air).
+  void vent(std::size_t i);
 
   // Volumes, contents, the images of wall particles and the pair factors at the particles'
   // positions and the search's lists (built for them).
@@ -159,7 +190,9 @@ class Seepage {
   const std::vector<double>& porosity() const { return porosity_; }
   const std::vector<double>& conductivity() const { return conductivity_; }
   const std::vector<double>& content() const { return content_; }
-  double suction(std::size_t i) const { return parameters_.air_pressure - pressure_[i]; }
+  // p_a per soil particle (gauge; air_pressure everywhere with atmospheric air).
+  const std::vector<double>& air_pressure() const { return air_pressure_; }
+  double suction(std::size_t i) const { return air_pressure_[i] - pressure_[i]; }
   const HydraulicMaterial& material() const { return material_; }
   const SeepageParameters& parameters() const { return parameters_; }
   double unit_weight() const { return material_.liquid_density * parameters_.gravity; }
@@ -168,6 +201,12 @@ class Seepage {
   double water_volume() const;
   double boundary_inflow() const { return inflow_; }
   long substeps() const { return substeps_; }
+  // Flowing air: the air content sum_i V_i n_i (1 - S_r) p_a_abs (m3 Pa; the air mass times
+  // p_atm / rho_a(p_atm)), what came in through the open boundaries, and the conjugate-gradient
+  // iterations of all air steps so far.
+  double air_content() const;
+  double air_inflow() const { return air_inflow_; }
+  long air_iterations() const { return air_iterations_; }
 
   void save(std::ostream& out) const;
   void restore(std::istream& in);
@@ -192,6 +231,28 @@ class Seepage {
   // Content rates of every soil particle; returns the positivity limit of the step.
   double rates();
   void update_state(std::size_t i);
+  bool air_held(std::size_t i) const { return !std::isnan(held_[i]) || vented_[i]; }
+
+  // The air phase (seepage_air.cpp).
+  enum class AirPartner : unsigned char { soil, odd_image, boundary };
+  struct AirLink {
+    int other;  // soil particle, or -1 (boundary: a wall particle open to the air)
+    AirPartner kind;
+    double factor;        // F_ij, or half of it for an image's share (see seepage_air.cpp)
+    double volume;        // V of the partner
+    double conductivity;  // kappa_a of a boundary partner
+  };
+  void link_air();
+  void set_air_state(std::size_t i);
+  void compress_air();
+  void air_step(double dt);
+  void settle_air(const std::vector<double>& solution);
+  void air_coefficients(double dt);
+  void air_fluxes(const std::vector<double>& absolute, std::vector<double>& flux,
+                  std::vector<double>& inflow) const;
+  void air_product(const std::vector<double>& direction, std::vector<double>& product) const;
+  double air_volume(std::size_t i) const;
+  void shift_air_pressure(std::size_t i, double absolute);
   double potential(double pressure, double elevation) const;
   void link(const Particles<D>& particles, const std::vector<Wall<D>>& walls,
             const NeighbourSearch<D>& search, const Kernel& kernel);
@@ -201,7 +262,19 @@ class Seepage {
   std::vector<WallHydraulics> walls_;
   std::vector<double> pressure_, saturation_, porosity_, conductivity_, content_, volume_;
   std::vector<double> elevation_;
-  std::vector<double> held_;  // NaN: free
+  std::vector<double> held_;          // NaN: free
+  std::vector<double> air_pressure_;  // gauge
+  // Flowing air: content V n (1 - S_r) p_a_abs, kappa_a, vents, the links, and the solver's
+  // arrays (sized when linked: no allocation in its iterations).
+  std::vector<double> air_content_, air_conductivity_;
+  std::vector<unsigned char> vented_;
+  std::vector<int> air_start_;
+  std::vector<AirLink> air_links_;
+  std::vector<double> air_coefficient_, air_storage_, air_diagonal_, air_absolute_;
+  std::vector<double> air_residual_, air_search_, air_preconditioned_, air_image_, air_flux_,
+      air_boundary_;
+  double air_inflow_ = 0.0;
+  long air_iterations_ = 0;
   std::vector<int> link_start_;
   std::vector<Link> links_;
   std::vector<double> rate_, inflow_rate_;
