@@ -99,6 +99,9 @@ std::string particle_frame(const Engine<D>& engine, const std::vector<std::strin
     arrays.push_back(std::move(suction));
     arrays.push_back({"saturation", 1, seepage->saturation(), {}});
     arrays.push_back({"porosity", 1, seepage->porosity(), {}});
+    if (seepage->parameters().flowing_air()) {  // uniform otherwise: atmospheric frames keep theirs
+      arrays.push_back({"air_pressure", 1, seepage->air_pressure(), {}});
+    }
   }
   for (vtp::Array& array : extra) arrays.push_back(std::move(array));
   return vtp::polydata(points, arrays);
@@ -119,9 +122,9 @@ std::string wall_frame(const Engine<D>& engine) {
 }
 
 template std::string particle_frame<2>(const Engine<2>&, const std::vector<std::string>&,
-                                        std::vector<vtp::Array>);
+                                       std::vector<vtp::Array>);
 template std::string particle_frame<3>(const Engine<3>&, const std::vector<std::string>&,
-                                        std::vector<vtp::Array>);
+                                       std::vector<vtp::Array>);
 template std::string wall_frame<2>(const Engine<2>&);
 template std::string wall_frame<3>(const Engine<3>&);
 

@@ -26,7 +26,9 @@
 // Hydraulic conditions: the floor and the side are impermeable walls; the faces are open
 // surfaces, impermeable to the liquid (terms/seepage.hpp: the air is passive at p_a = 0, and
 // water leaves an unsaturated face only through a seepage face, which the 2 kPa of the affusion
-// never makes). Mechanically the floor is no-slip and the side free-slip (a smooth box side).
+// never makes). With [hydraulics] air = "flowing" the crest and the face are open to the air
+// (rain_scene.cpp vents the free surface) and the floor and the side are closed to it. Mechanically
+// the floor is no-slip and the side free-slip (a smooth box side).
 //
 // [geometry] keys: height (0.8 m), crest_length (0.6 m), slope_angle (45 deg), symmetric
 // (false). Sensors (history.csv suction_<name>): under the crest's centre line at depths of a

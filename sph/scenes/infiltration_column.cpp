@@ -75,8 +75,11 @@ ColumnSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
   // Eq 6.78 has no gravity term: with the elevation head the column would drain towards a
   // hydrostatic suction profile instead of the series' uniform one.
   refuse_gravity(config, spec.physics, "infiltration-column (Eq 6.78 has no gravity term)");
+  ConfigSection hydraulics = config.section_or_empty("hydraulics");
+  ConfigSection sph = config.section("sph");
+  spec.seepage = terms::SeepageParameters::read(hydraulics, sph, spec.physics.gravity);
   ConfigSection material = config.section("material");
-  spec.material = terms::HydraulicMaterial::read(material);
+  spec.material = terms::HydraulicMaterial::read(material, spec.seepage.flowing_air());
   if (spec.material.retention.law != RetentionCurve::Law::linear) {
     material.fail("retention_law",
                   "the series of Eq 6.81 holds for the linear curve of Eq 6.77: expected "
@@ -87,10 +90,6 @@ ColumnSpec read_spec(Config& config, std::unique_ptr<Model>& model) {
                   "the series of Eq 6.81 holds for a constant permeability (Eq 6.79): expected "
                   "'constant'");
   }
-  ConfigSection hydraulics = config.section_or_empty("hydraulics");
-  ConfigSection sph = config.section("sph");
-  spec.seepage = terms::SeepageParameters::read(hydraulics, sph, spec.physics.gravity);
-
   ConfigSection geometry = config.section_or_empty("geometry");
   const double dx = spec.physics.spacing;
   spec.height = geometry.number_or("height", spec.height, Range::positive());
@@ -137,7 +136,8 @@ std::string fingerprint(const ColumnSpec& spec, const Model& model) {
        << " K_l=" << spec.material.liquid_bulk_modulus << " rho_l=" << spec.material.liquid_density
        << " g=" << spec.seepage.gravity << " p_a=" << spec.seepage.air_pressure
        << " factor=" << spec.seepage.stability_factor << " s0=" << spec.initial_suction
-       << " s_top=" << spec.top_suction << " T=" << spec.end_time_factor;
+       << " s_top=" << spec.top_suction << " T=" << spec.end_time_factor
+       << spec.seepage.air_fingerprint(spec.material);
   return text.str();
 }
 
@@ -197,6 +197,7 @@ class InfiltrationColumnScene final : public Scene<2> {
     engine->attach_seepage(std::make_unique<terms::Seepage<2>>(
         spec_.material, spec_.seepage, std::move(initial), std::move(conditions)));
     initial_water_ = engine->seepage()->water_volume();
+    if (spec_.seepage.flowing_air()) initial_air_ = engine->seepage()->air_content();
     return engine;
   }
   double duration(int) const override { return spec_.duration(); }
@@ -242,6 +243,11 @@ class InfiltrationColumnScene final : public Scene<2> {
   void finish_case(int, const Engine<2>& engine) override {
     substeps_ = engine.seepage()->substeps();
     hydraulic_step_ = engine.time_step();
+    if (spec_.seepage.flowing_air()) {
+      final_air_ = engine.seepage()->air_content();
+      air_inflow_ = engine.seepage()->air_inflow();
+      air_iterations_ = engine.seepage()->air_iterations();
+    }
     write_profiles(directory_);
   }
 
@@ -280,6 +286,13 @@ class InfiltrationColumnScene final : public Scene<2> {
     }
     summary["profile_errors"] = at;
     summary["profiles"] = "profiles.csv";
+    if (spec_.seepage.flowing_air()) {  // only then, so that atmospheric runs write what they wrote
+      summary["air_content_initial"] = initial_air_;
+      summary["air_content_end"] = final_air_;
+      summary["air_inflow"] = air_inflow_;
+      summary["air_balance_error"] = (final_air_ - initial_air_ - air_inflow_) / initial_air_;
+      summary["air_iterations"] = air_iterations_;
+    }
     return summary;
   }
 
@@ -380,6 +393,8 @@ class InfiltrationColumnScene final : public Scene<2> {
   std::vector<ProfilePoint> profiles_;
   long substeps_ = 0;
   double hydraulic_step_ = 0.0;
+  double initial_air_ = 0.0, final_air_ = 0.0, air_inflow_ = 0.0;
+  long air_iterations_ = 0;
 };
 }  // namespace
 

@@ -66,7 +66,8 @@ class RainScene final : public Scene<2> {
          << " s_rain=" << spec_.rain_suction << " rain=" << spec_.rain
          << " T=" << spec_.rain_duration << " T_run=" << spec_.runout_duration
          << " ds=" << spec_.coupling.suction_change
-         << " fixed_stress=" << spec_.coupling.fixed_stress_storage;
+         << " fixed_stress=" << spec_.coupling.fixed_stress_storage
+         << spec_.seepage.air_fingerprint(spec_.hydraulic);
     // Only when on, so that a run without it keeps the checkpoints of the runs before the key.
     if (spec_.runout_seepage) text << " runout_seepage=1 runout_step=" << spec_.runout_time_step;
     return text.str();
@@ -106,6 +107,7 @@ class RainScene final : public Scene<2> {
           engine->coupled_seepage()->prescribe(i, air - spec_.rain_suction);
         }
       }
+      if (spec_.seepage.flowing_air()) vent_free_surface(*engine->coupled_seepage());
       initial_water_ = engine->seepage()->water_volume();
       if (spec_.runout_seepage) cover(*engine->seepage());
       if (next_snapshot_ == 0 && !spec_.suction_times.empty() && spec_.suction_times[0] == 0.0) {
@@ -207,6 +209,11 @@ class RainScene final : public Scene<2> {
       hydraulic_step_ = engine.time_step();
       hydraulic_substeps_ = engine.seepage()->substeps();
       mechanical_step_ = engine.mechanical_time_step();
+      if (spec_.seepage.flowing_air()) {
+        air_content_end_ = engine.seepage()->air_content();
+        air_inflow_ = engine.seepage()->air_inflow();
+        air_iterations_ = engine.seepage()->air_iterations();
+      }
       relaxations_ = engine.relaxation().relaxations;
       relaxation_steps_ = engine.relaxation().steps;
       if (spec_.runout_seepage) {
@@ -281,6 +288,12 @@ class RainScene final : public Scene<2> {
       summary["water_volume_end"] = last_water_;
       summary["boundary_inflow"] = last_inflow_;
     }
+    if (spec_.seepage.flowing_air()) {  // the rain case's air; absent with atmospheric air
+      summary["air_content_initial"] = initial_air_;
+      summary["air_content_end"] = air_content_end_;
+      summary["air_inflow"] = air_inflow_;
+      summary["air_iterations"] = air_iterations_;
+    }
     if (spec_.runout_seepage) {  // only then, so that a run without it writes what it wrote
       summary["seepage_during_runout"] = true;
       summary["runout_hydraulic_steps"] = runout_hydraulic_steps_;
@@ -353,6 +366,12 @@ class RainScene final : public Scene<2> {
       archive(self.last_front_);
       archive(self.sensors_);
     }
+    if (self.spec_.seepage.flowing_air()) {  // so does the air
+      archive(self.initial_air_);
+      archive(self.air_content_end_);
+      archive(self.air_inflow_);
+      archive(self.air_iterations_);
+    }
     if (self.spec_.runout_seepage) {  // the fingerprint tells a reader whether these follow
       archive(self.carried_stage_);
       archive(self.covered_);
@@ -422,6 +441,17 @@ class RainScene final : public Scene<2> {
     covered_.assign(index.size(), 0);
     for (std::size_t i = 0; i < index.size(); ++i) covered_[i] = index[i] <= threshold;
     for (std::size_t i : surface_) covered_[i] = 0;
+  }
+  // Flowing air leaves through every face open to the atmosphere, rained or not (a cover keeps
+  // the rain out, not the air): the start's free surface, by the detector's threshold as in
+  // cover(). These vents go with their particles through the run-out.
+  void vent_free_surface(terms::Seepage<2>& stage) {
+    const std::vector<double>& index = stage.surface_index();
+    const double threshold = terms::ConfiningBoundaryParameters::thesis_threshold(2);
+    for (std::size_t i = 0; i < index.size(); ++i) {
+      if (index[i] <= threshold) stage.vent(i);
+    }
+    initial_air_ = stage.air_content();
   }
   // The rain during the run-out: the rained surface of the start wherever it has gone, and every
   // particle now on a free surface that faces up (outward direction with a component along +y)
@@ -597,6 +627,8 @@ class RainScene final : public Scene<2> {
   std::vector<double> front_depths_;
   double last_front_ = 0.0;
   double initial_water_ = 0.0, last_water_ = 0.0, last_inflow_ = 0.0;
+  double initial_air_ = 0.0, air_content_end_ = 0.0, air_inflow_ = 0.0;
+  long air_iterations_ = 0;
   double hydraulic_step_ = 0.0, mechanical_step_ = 0.0;
   long relaxations_ = 0, relaxation_steps_ = 0, hydraulic_substeps_ = 0;
   std::size_t next_snapshot_ = 0;
@@ -634,11 +666,11 @@ RainSpec read_rain_spec(Config& config, const std::string& type) {
                                "\"leap-frog\", found \"rk4\"");
   }
 
-  ConfigSection material = config.section("material");
-  spec.hydraulic = terms::HydraulicMaterial::read(material);
   ConfigSection hydraulics = config.section_or_empty("hydraulics");
   ConfigSection sph = config.section("sph");
   spec.seepage = terms::SeepageParameters::read(hydraulics, sph, spec.physics.gravity);
+  ConfigSection material = config.section("material");
+  spec.hydraulic = terms::HydraulicMaterial::read(material, spec.seepage.flowing_air());
   spec.coupling = terms::CouplingParameters::read(hydraulics);
   spec.runout_seepage = hydraulics.boolean_or("seepage_during_runout", spec.runout_seepage);
   if (spec.coupling.fixed_stress_storage) {

@@ -13,9 +13,13 @@
 //    by the water that soaks in, which stops when Boyle's law p_abs0 V_air0 = p_abs V_air meets
 //    the retention curve at the new suction; the water comes in more slowly than with
 //    atmospheric air.
+// And the infiltration-column scene with flowing air: its keys refused before any work, and a
+// stopped run that resumes to the same history.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 
+#include "scene_test_support.hpp"
 #include "sph/scenes/soil_domain.hpp"
 #include "sph/terms/seepage.hpp"
 
@@ -296,4 +300,67 @@ TEST_CASE("seepage air: trapped air holds the water back by Boyle's law", "[sph]
   CHECK(water[1] == Approx(expected).epsilon(1e-3));
   CHECK(early[1] < 0.9 * early[0]);  // slower than with the air let out
   CHECK(water[1] < 0.5 * water[0]);
+}
+
+namespace {
+const std::string kColumnExample =
+    std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/infiltration-column.toml";
+const std::vector<std::string> kFlowingColumn = {
+    "sph.spacing=0.05",        "geometry.width=0.3",
+    "output.frames=0",         "output.plots=false",
+    "loading.time_factor=0.1", "loading.profile_time_factors=[0.01, 0.1]",
+    "hydraulics.air=flowing",  "material.air_permeability=1e-3"};
+}  // namespace
+
+TEST_CASE("seepage air: the infiltration column with flowing air, its keys and its resume",
+          "[sph][seepage][air][scene]") {
+  sph::RunOptions options;
+  options.directory = testing::output_folder("air_bad");
+  auto with = [&](std::vector<std::string> overrides, const std::string& extra) {
+    overrides.push_back(extra);
+    return overrides;
+  };
+  CHECK_THROWS_WITH(testing::run_file(kColumnExample, {"hydraulics.air=windy"}, options),
+                    Catch::Contains("air"));
+  CHECK_THROWS_WITH(testing::run_file(kColumnExample, {"hydraulics.air_tolerance=1e-8"}, options),
+                    Catch::Contains("air_tolerance"));
+  CHECK_THROWS_WITH(testing::run_file(kColumnExample, {"material.air_permeability=1e-3"}, options),
+                    Catch::Contains("air_permeability"));
+  CHECK_THROWS_WITH(testing::run_file(kColumnExample,
+                                      with(kFlowingColumn, "hydraulics.air_tolerance=0"), options),
+                    Catch::Contains("air_tolerance"));
+  CHECK_THROWS_WITH(
+      testing::run_file(kColumnExample, with(kFlowingColumn, "hydraulics.atmospheric_pressure=-1"),
+                        options),
+      Catch::Contains("atmospheric_pressure"));
+  CHECK_THROWS_WITH(
+      testing::run_file(kColumnExample, with(kFlowingColumn, "hydraulics.air_pressure=-2e5"),
+                        options),
+      Catch::Contains("air_pressure"));
+  CHECK_THROWS_WITH(
+      testing::run_file(kColumnExample, with(kFlowingColumn, "material.air_density=0"), options),
+      Catch::Contains("air_density"));
+
+  const std::string straight = testing::output_folder("air_column");
+  std::filesystem::remove_all(straight);
+  options = {};
+  options.directory = straight;
+  const nlohmann::json first = testing::run_file(kColumnExample, kFlowingColumn, options);
+  CHECK(first["status"] == "finished");
+  CHECK(first["max_suction_error"].get<double>() < 0.03);  // as with atmospheric air
+  CHECK(std::abs(first["air_balance_error"].get<double>()) < 1e-9);
+  CHECK(first["air_iterations"].get<long>() > 0);
+  const std::string stopped = testing::output_folder("air_column_stopped");
+  std::filesystem::remove_all(stopped);
+  options.directory = stopped;
+  options.stop_after_steps = first["steps"].get<long>() / 2 + 3;
+  CHECK(testing::run_file(kColumnExample, kFlowingColumn, options)["status"] == "interrupted");
+  options.stop_after_steps = 0;
+  options.resume = stopped;
+  const nlohmann::json resumed = testing::run_file(kColumnExample, kFlowingColumn, options);
+  CHECK(resumed["status"] == "finished");
+  CHECK(testing::contents(stopped + "/history.csv") ==
+        testing::contents(straight + "/history.csv"));
+  CHECK(resumed["air_content_end"] == first["air_content_end"]);
+  CHECK(resumed["air_iterations"] == first["air_iterations"]);
 }
