@@ -19,11 +19,11 @@
 // air is taken by backward Euler with S_r and the mean pressures of g_ij frozen over the step:
 //   c_i P_i' - dt sum_j g_ij (P_j' - P_i') = a_i,   c_i = V_i n_i (1 - S_r),
 // a symmetric, diagonally dominant system (SPD: c_i > 0), solved by conjugate gradients with a
-// Jacobi preconditioner over the pair links, warm-started at the current pressures. The new
-// contents are c_i P_i' with the solver's residual, summed over the domain, shared in proportion
-// to c_i (settle_air): their sum is the old one plus the boundary fluxes of the solution exactly,
-// so the air mass is conserved to round-off whatever the tolerance, which bounds the pressures'
-// error only.
+// Jacobi preconditioner over the pair links, started from the pressures before the squeeze
+// (below). The new contents are c_i P_i' with the solver's residual, summed over the domain,
+// shared in proportion to c_i (settle_air): their sum is the old one plus the boundary fluxes of
+// the solution exactly, so the air mass is conserved to round-off whatever the tolerance, which
+// bounds the pressures' error only.
 //
 // The staggering. Each liquid step (seepage.cpp, explicit, p_a held) is followed by the air:
 // first the liquid's change of S_r squeezes or frees the air at constant air content (the
@@ -192,10 +192,6 @@ void Seepage<D>::air_coefficients(double dt) {
   const double weight = dt / (material_.air_density * parameters_.gravity);
   SHEARBAND_PARALLEL_FOR
   for (long i = 0; i < soil; ++i) {
-    air_absolute_[i] = air_pressure_[i] + parameters_.atmospheric_pressure;
-  }
-  SHEARBAND_PARALLEL_FOR
-  for (long i = 0; i < soil; ++i) {
     const double own = air_pressure_[i] + parameters_.atmospheric_pressure;
     air_storage_[i] = air_volume(i);
     double diagonal = air_storage_[i];
@@ -207,7 +203,7 @@ void Seepage<D>::air_coefficients(double dt) {
         kappa = link.conductivity;
         volume = link.volume;
       } else {
-        partner = air_absolute_[link.other];
+        partner = air_pressure_[link.other] + parameters_.atmospheric_pressure;
         kappa = air_conductivity_[link.other];
         volume = volume_[link.other];
       }
@@ -282,6 +278,12 @@ void Seepage<D>::air_product(const std::vector<double>& direction,
 
 template <int D>
 void Seepage<D>::air_step(double dt) {
+  // The solver starts from the pressures before the squeeze: the air of a quick phase is back
+  // near them by the end of the step, where the squeezed ones are off by the whole squeeze.
+  const std::size_t count = pressure_.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    air_absolute_[i] = air_pressure_[i] + parameters_.atmospheric_pressure;
+  }
   compress_air();
   air_coefficients(dt);
   const std::size_t soil = pressure_.size();

@@ -210,7 +210,7 @@ TEST_CASE("seepage air: a very permeable air phase gives the atmospheric infiltr
   // kappa_a = 10 m/s: the air squeezed out by a step's water leaves within the step through the
   // top, over a column whose air diffusivity is 1e11 times the liquid's, so p_a stays within a
   // tenth of a pascal of the atmosphere and the liquid pressures, over a range of 500 kPa, within
-  // as much of the atmospheric run's (measured: 2.5e-3 Pa and 2.6e-3 Pa).
+  // as much of the atmospheric run's (measured: 1.2e-3 Pa and 1.8e-3 Pa).
   CHECK(air < 0.1);
   CHECK(difference < 0.1);
 }
@@ -358,6 +358,49 @@ TEST_CASE("seepage air: the infiltration column with flowing air, its keys and i
   options.stop_after_steps = 0;
   options.resume = stopped;
   const nlohmann::json resumed = testing::run_file(kColumnExample, kFlowingColumn, options);
+  CHECK(resumed["status"] == "finished");
+  CHECK(testing::contents(stopped + "/history.csv") ==
+        testing::contents(straight + "/history.csv"));
+  CHECK(resumed["air_content_end"] == first["air_content_end"]);
+  CHECK(resumed["air_iterations"] == first["air_iterations"]);
+}
+
+TEST_CASE("seepage air: the embankment with flowing air keeps its air and resumes",
+          "[sph][seepage][air][scene]") {
+  const std::string example =
+      std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/embankment-infiltration.toml";
+  // Eq 6.85 with the thesis' A_a and b_a; the faces are vented, the floor and the side closed.
+  const std::vector<std::string> overrides = {"output.frames=0",
+                                              "output.plots=false",
+                                              "loading.runout_duration=0.0",
+                                              "sph.spacing=0.04",
+                                              "loading.duration=60",
+                                              "output.suction_times=[0.0, 60.0]",
+                                              "hydraulics.air=flowing",
+                                              "material.air_permeability_coefficient=0.1226",
+                                              "material.air_permeability_rate=9.814"};
+  sph::RunOptions options;
+  const std::string straight = testing::output_folder("air_embankment");
+  std::filesystem::remove_all(straight);
+  options.directory = straight;
+  const nlohmann::json first = testing::run_file(example, overrides, options);
+  INFO(first.dump());
+  REQUIRE(first["status"] == "finished");
+  const double initial = first["air_content_initial"].get<double>();
+  // The air the rain's water pushes out leaves through the vents, and the balance closes.
+  CHECK(first["air_inflow"].get<double>() < 0.0);
+  CHECK(std::abs(first["air_content_end"].get<double>() - initial -
+                 first["air_inflow"].get<double>()) /
+            initial <
+        1e-9);
+  const std::string stopped = testing::output_folder("air_embankment_stopped");
+  std::filesystem::remove_all(stopped);
+  options.directory = stopped;
+  options.stop_after_steps = first["steps"].get<long>() / 2 + 1;
+  CHECK(testing::run_file(example, overrides, options)["status"] == "interrupted");
+  options.stop_after_steps = 0;
+  options.resume = stopped;
+  const nlohmann::json resumed = testing::run_file(example, overrides, options);
   CHECK(resumed["status"] == "finished");
   CHECK(testing::contents(stopped + "/history.csv") ==
         testing::contents(straight + "/history.csv"));
