@@ -40,7 +40,9 @@
 // particles hold p_w (images are not used, so it works on inclined walls as on the axes), and a
 // pair carries flux only while the soil particle's pressure is at least p_w and the flux leaves
 // the soil: an unsaturated soil does not drain into a coarse layer (the capillary break), and a
-// drain does not feed the soil above it, as a held pressure would.
+// drain does not feed the soil above it, as a held pressure would. A flowing air phase uses the
+// same links (seepage_air.cpp): prescribed and drained walls and held or vented particles are at
+// the atmosphere for the air, impermeable walls and open surfaces are closed to it.
 //
 // Explicit step: forward Euler on Theta at the positivity limit of the linearised update (each
 // new pressure a convex combination of the old ones, so no new extremes), times
