@@ -370,15 +370,12 @@ TEST_CASE("seepage air: the embankment with flowing air keeps its air and resume
   const std::string example =
       std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/embankment-infiltration.toml";
   // Eq 6.85 with the thesis' A_a and b_a; the faces are vented, the floor and the side closed.
-  const std::vector<std::string> overrides = {"output.frames=0",
-                                              "output.plots=false",
-                                              "loading.runout_duration=0.0",
-                                              "sph.spacing=0.04",
-                                              "loading.duration=60",
-                                              "output.suction_times=[0.0, 60.0]",
-                                              "hydraulics.air=flowing",
-                                              "material.air_permeability_coefficient=0.1226",
-                                              "material.air_permeability_rate=9.814"};
+  const std::vector<std::string> overrides = {
+      "output.frames=0", "output.plots=false", "loading.runout_duration=0.0", "sph.spacing=0.04",
+      "loading.duration=60", "output.suction_times=[0.0, 60.0]", "hydraulics.air=flowing",
+      "material.air_permeability_coefficient=0.1226", "material.air_permeability_rate=9.814",
+      // Shorter relaxation windows (the skeleton's settling is not what is tested here).
+      "hydraulics.relaxation_minimum_steps=500"};
   sph::RunOptions options;
   const std::string straight = testing::output_folder("air_embankment");
   std::filesystem::remove_all(straight);
