@@ -13,8 +13,9 @@
 //    by the water that soaks in, which stops when Boyle's law p_abs0 V_air0 = p_abs V_air meets
 //    the retention curve at the new suction; the water comes in more slowly than with
 //    atmospheric air.
-// And the infiltration-column scene with flowing air: its keys refused before any work, and a
-// stopped run that resumes to the same history.
+// And the infiltration-column and embankment scenes with flowing air: the keys refused before any
+// work, the air balanced, a stopped run that resumes to the same history, two threads that give
+// the same bytes as one.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -363,6 +364,16 @@ TEST_CASE("seepage air: the infiltration column with flowing air, its keys and i
         testing::contents(straight + "/history.csv"));
   CHECK(resumed["air_content_end"] == first["air_content_end"]);
   CHECK(resumed["air_iterations"] == first["air_iterations"]);
+
+  // Two threads: the solver's sums run in one order, so the same bytes.
+  const std::string two = testing::output_folder("air_column_threads");
+  std::filesystem::remove_all(two);
+  options = {};
+  options.directory = two;
+  std::vector<std::string> threaded = kFlowingColumn;
+  threaded.push_back("run.threads=2");
+  CHECK(testing::run_file(kColumnExample, threaded, options)["status"] == "finished");
+  CHECK(testing::contents(two + "/history.csv") == testing::contents(straight + "/history.csv"));
 }
 
 TEST_CASE("seepage air: the embankment with flowing air keeps its air and resumes",
