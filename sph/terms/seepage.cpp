@@ -561,6 +561,11 @@ void Seepage<D>::advance(double dt) {
       message << std::setprecision(10) << "seepage: no liquid pressure for soil particle " << bad
               << " at content " << content_[bad] / (volume_[bad] * porosity_[bad])
               << " per pore volume (NaN, or drier than the retention curve's driest state)";
+      if (flowing) {  // the step's limit does not see the stiffness of air that cannot leave
+        message << "; with flowing air the explicit liquid step can overshoot against trapped "
+                   "air: a smaller [hydraulics] stability_factor shortens it (docs/sph.md, "
+                   "Flowing air)";
+      }
       fail(message.str());
     }
     if (flowing) {

@@ -303,6 +303,59 @@ TEST_CASE("seepage air: trapped air holds the water back by Boyle's law", "[sph]
   CHECK(water[1] < 0.5 * water[0]);
 }
 
+TEST_CASE("seepage air: a one-particle pocket on a steep curve needs a shorter liquid step",
+          "[sph][seepage][air]") {
+  // The limit docs/sph.md (Flowing air) states: the explicit liquid step does not see the
+  // stiffness of trapped air, P dS_r/ds / (1 - S_r) = 120 here, so one particle's air under a
+  // saturated one overshoots at the default factor and fails loudly; a factor of 0.01 settles on
+  // Boyle's pressure (the closed form as in the trapped-air test).
+  const double dx = 0.02;
+  HydraulicMaterial material;
+  material.retention.law = RetentionCurve::Law::van_genuchten;
+  material.retention.van_genuchten.alpha = 1e-3;
+  material.retention.van_genuchten.n = 2.0;
+  material.permeability.law = Permeability::Law::van_genuchten;
+  material.permeability.liquid = 1e-6;
+  material.permeability.air = 1e-3;
+  material.porosity = 0.3;
+  material.liquid_bulk_modulus = 1e6;
+  const double initial_suction = 2e3;
+  auto saturation = [](double s) { return 1.0 / std::sqrt(1.0 + std::pow(1e-3 * s, 2.0)); };
+  const double before = kAtmosphere * (1.0 - saturation(initial_suction));
+  double low = 0.0, high = initial_suction;
+  for (int k = 0; k < 200; ++k) {
+    const double middle = 0.5 * (low + high);
+    ((kAtmosphere + middle) * (1.0 - saturation(middle)) > before ? high : low) = middle;
+  }
+  const double boyle = 0.5 * (low + high);
+  for (const double factor : {0.5, 0.01}) {
+    Column c = column(1, 2, dx, Top::open);
+    SeepageParameters parameters = flowing();
+    parameters.stability_factor = factor;
+    Seepage<2> seepage(material, parameters, std::vector<double>(2, -initial_suction),
+                       c.conditions);
+    std::size_t pocket = 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (c.particles.position[i].y() > dx) {
+        seepage.prescribe(i, 0.0);
+      } else {
+        pocket = i;
+      }
+    }
+    seepage.setup(c.particles, c.walls, c.search, c.kernel);
+    const double dt = seepage.stable_time_step();
+    auto run = [&] {
+      for (int k = 0; k < 1500; ++k) seepage.advance(dt);
+    };
+    if (factor == 0.5) {
+      CHECK_THROWS_WITH(run(), Catch::Contains("stability_factor"));
+    } else {
+      run();
+      CHECK(seepage.air_pressure()[pocket] == Approx(boyle).epsilon(1e-3));
+    }
+  }
+}
+
 namespace {
 const std::string kColumnExample =
     std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/infiltration-column.toml";
