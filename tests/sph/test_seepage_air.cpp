@@ -216,21 +216,30 @@ TEST_CASE("seepage air: a very permeable air phase gives the atmospheric infiltr
   CHECK(difference < 0.1);
 }
 
-TEST_CASE("seepage air: trapped air holds the water back by Boyle's law", "[sph][seepage][air]") {
-  const double dx = 0.02;
-  const int columns = 4, rows = 10;
-  HydraulicMaterial material;  // van Genuchten, Eqs 6.55-6.57: kappa_a = 0 at saturation
+namespace {
+// Van Genuchten retention and permeability (Eqs 6.55-6.57: kappa_a = 0 at saturation), n = 2,
+// porosity 0.3 and a liquid of bulk modulus 1 MPa, with the retention parameter alpha (1/Pa).
+HydraulicMaterial van_genuchten_material(double alpha) {
+  HydraulicMaterial material;
   material.retention.law = RetentionCurve::Law::van_genuchten;
-  material.retention.van_genuchten.alpha = 1e-4;
+  material.retention.van_genuchten.alpha = alpha;
   material.retention.van_genuchten.n = 2.0;
   material.permeability.law = Permeability::Law::van_genuchten;
   material.permeability.liquid = 1e-6;
   material.permeability.air = 1e-3;
   material.porosity = 0.3;
+  material.liquid_bulk_modulus = 1e6;
+  return material;
+}
+}  // namespace
+
+TEST_CASE("seepage air: trapped air holds the water back by Boyle's law", "[sph][seepage][air]") {
+  const double dx = 0.02;
+  const int columns = 4, rows = 10;
   // A compressible liquid (1 MPa) keeps the explicit step of a saturated particle of the
   // atmospheric run (storage n / K_l) near the unsaturated ones'; the closed form counts it in
   // the liquid content S_r exp(-s / K_l).
-  material.liquid_bulk_modulus = 1e6;
+  const HydraulicMaterial material = van_genuchten_material(1e-4);
   const double initial_suction = 20e3;
   auto saturation = [](double s) { return 1.0 / std::sqrt(1.0 + std::pow(1e-4 * s, 2.0)); };
   auto content = [&](double s) {  // the liquid per pore volume, S_r exp(-s / K_l)
@@ -310,15 +319,7 @@ TEST_CASE("seepage air: a one-particle pocket on a steep curve needs a shorter l
   // saturated one overshoots at the default factor and fails loudly; a factor of 0.01 settles on
   // Boyle's pressure (the closed form as in the trapped-air test).
   const double dx = 0.02;
-  HydraulicMaterial material;
-  material.retention.law = RetentionCurve::Law::van_genuchten;
-  material.retention.van_genuchten.alpha = 1e-3;
-  material.retention.van_genuchten.n = 2.0;
-  material.permeability.law = Permeability::Law::van_genuchten;
-  material.permeability.liquid = 1e-6;
-  material.permeability.air = 1e-3;
-  material.porosity = 0.3;
-  material.liquid_bulk_modulus = 1e6;
+  const HydraulicMaterial material = van_genuchten_material(1e-3);
   const double initial_suction = 2e3;
   auto saturation = [](double s) { return 1.0 / std::sqrt(1.0 + std::pow(1e-3 * s, 2.0)); };
   const double before = kAtmosphere * (1.0 - saturation(initial_suction));
