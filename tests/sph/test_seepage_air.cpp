@@ -365,6 +365,26 @@ const std::vector<std::string> kFlowingColumn = {
     "output.frames=0",         "output.plots=false",
     "loading.time_factor=0.1", "loading.profile_time_factors=[0.01, 0.1]",
     "hydraulics.air=flowing",  "material.air_permeability=1e-3"};
+// A run stopped after `stop_after` steps and resumed gives the straight run's history bytes,
+// its final air content and its solver iterations.
+void check_stop_and_resume(const std::string& example, const std::vector<std::string>& overrides,
+                           const nlohmann::json& straight_summary, const std::string& straight,
+                           const std::string& name, long stop_after) {
+  const std::string stopped = testing::output_folder(name);
+  std::filesystem::remove_all(stopped);
+  sph::RunOptions options;
+  options.directory = stopped;
+  options.stop_after_steps = stop_after;
+  CHECK(testing::run_file(example, overrides, options)["status"] == "interrupted");
+  options.stop_after_steps = 0;
+  options.resume = stopped;
+  const nlohmann::json resumed = testing::run_file(example, overrides, options);
+  CHECK(resumed["status"] == "finished");
+  CHECK(testing::contents(stopped + "/history.csv") ==
+        testing::contents(straight + "/history.csv"));
+  CHECK(resumed["air_content_end"] == straight_summary["air_content_end"]);
+  CHECK(resumed["air_iterations"] == straight_summary["air_iterations"]);
+}
 }  // namespace
 
 TEST_CASE("seepage air: the infiltration column with flowing air, its keys and its resume",
@@ -405,19 +425,8 @@ TEST_CASE("seepage air: the infiltration column with flowing air, its keys and i
   CHECK(first["max_suction_error"].get<double>() < 0.03);  // as with atmospheric air
   CHECK(std::abs(first["air_balance_error"].get<double>()) < 1e-9);
   CHECK(first["air_iterations"].get<long>() > 0);
-  const std::string stopped = testing::output_folder("air_column_stopped");
-  std::filesystem::remove_all(stopped);
-  options.directory = stopped;
-  options.stop_after_steps = first["steps"].get<long>() / 2 + 3;
-  CHECK(testing::run_file(kColumnExample, kFlowingColumn, options)["status"] == "interrupted");
-  options.stop_after_steps = 0;
-  options.resume = stopped;
-  const nlohmann::json resumed = testing::run_file(kColumnExample, kFlowingColumn, options);
-  CHECK(resumed["status"] == "finished");
-  CHECK(testing::contents(stopped + "/history.csv") ==
-        testing::contents(straight + "/history.csv"));
-  CHECK(resumed["air_content_end"] == first["air_content_end"]);
-  CHECK(resumed["air_iterations"] == first["air_iterations"]);
+  check_stop_and_resume(kColumnExample, kFlowingColumn, first, straight, "air_column_stopped",
+                        first["steps"].get<long>() / 2 + 3);
 
   // Two threads: the solver's sums run in one order, so the same bytes.
   const std::string two = testing::output_folder("air_column_threads");
@@ -455,17 +464,6 @@ TEST_CASE("seepage air: the embankment with flowing air keeps its air and resume
                  first["air_inflow"].get<double>()) /
             initial <
         1e-9);
-  const std::string stopped = testing::output_folder("air_embankment_stopped");
-  std::filesystem::remove_all(stopped);
-  options.directory = stopped;
-  options.stop_after_steps = first["steps"].get<long>() / 2 + 1;
-  CHECK(testing::run_file(example, overrides, options)["status"] == "interrupted");
-  options.stop_after_steps = 0;
-  options.resume = stopped;
-  const nlohmann::json resumed = testing::run_file(example, overrides, options);
-  CHECK(resumed["status"] == "finished");
-  CHECK(testing::contents(stopped + "/history.csv") ==
-        testing::contents(straight + "/history.csv"));
-  CHECK(resumed["air_content_end"] == first["air_content_end"]);
-  CHECK(resumed["air_iterations"] == first["air_iterations"]);
+  check_stop_and_resume(example, overrides, first, straight, "air_embankment_stopped",
+                        first["steps"].get<long>() / 2 + 1);
 }
