@@ -231,6 +231,18 @@ HydraulicMaterial van_genuchten_material(double alpha) {
   material.liquid_bulk_modulus = 1e6;
   return material;
 }
+// Boyle's law for air trapped at uniform pressure while the suction falls from s0 to s (p_l = 0,
+// p_a = s): p_atm (1 - S_r(s0)) = (p_atm + s) (1 - S_r(s)), solved by bisection on [0, s0].
+template <class Saturation>
+double boyle_suction(const Saturation& saturation, double initial_suction) {
+  const double before = kAtmosphere * (1.0 - saturation(initial_suction));
+  double low = 0.0, high = initial_suction;
+  for (int k = 0; k < 200; ++k) {
+    const double middle = 0.5 * (low + high);
+    ((kAtmosphere + middle) * (1.0 - saturation(middle)) > before ? high : low) = middle;
+  }
+  return 0.5 * (low + high);
+}
 }  // namespace
 
 TEST_CASE("seepage air: trapped air holds the water back by Boyle's law", "[sph][seepage][air]") {
@@ -290,13 +302,7 @@ TEST_CASE("seepage air: trapped air holds the water back by Boyle's law", "[sph]
   }
   // Boyle at late time: p_l = 0 everywhere (no gravity), p_a = p uniform, s = p:
   // p_atm (1 - S_r(s0)) = (p_atm + p) (1 - S_r(p)), by bisection.
-  const double before = kAtmosphere * (1.0 - saturation(initial_suction));
-  double low = 0.0, high = initial_suction;
-  for (int k = 0; k < 200; ++k) {
-    const double middle = 0.5 * (low + high);
-    ((kAtmosphere + middle) * (1.0 - saturation(middle)) > before ? high : low) = middle;
-  }
-  const double boyle = 0.5 * (low + high);
+  const double boyle = boyle_suction(saturation, initial_suction);
   const double expected =
       free_volume * material.porosity * (content(boyle) - content(initial_suction));
   CAPTURE(boyle, trapped, spread, water[1], expected, water[0], early[0], early[1]);
@@ -322,13 +328,7 @@ TEST_CASE("seepage air: a one-particle pocket on a steep curve needs a shorter l
   const HydraulicMaterial material = van_genuchten_material(1e-3);
   const double initial_suction = 2e3;
   auto saturation = [](double s) { return 1.0 / std::sqrt(1.0 + std::pow(1e-3 * s, 2.0)); };
-  const double before = kAtmosphere * (1.0 - saturation(initial_suction));
-  double low = 0.0, high = initial_suction;
-  for (int k = 0; k < 200; ++k) {
-    const double middle = 0.5 * (low + high);
-    ((kAtmosphere + middle) * (1.0 - saturation(middle)) > before ? high : low) = middle;
-  }
-  const double boyle = 0.5 * (low + high);
+  const double boyle = boyle_suction(saturation, initial_suction);
   for (const double factor : {0.5, 0.01}) {
     Column c = column(1, 2, dx, Top::open);
     SeepageParameters parameters = flowing();
