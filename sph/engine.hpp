@@ -160,8 +160,10 @@ class Engine {
   // it advances by that mechanical time, and each particle's Bishop pressure and suction are
   // taken from it for the following mechanical steps.
   using SeepageBoundary = std::function<void(terms::Seepage<D>&)>;
+  // With `water_weight` each hydraulic step's liquid content is weighed into the particles'
+  // masses, as in the relaxations (terms::CouplingParameters::water_weight).
   void seep_during_dynamics(std::unique_ptr<terms::Seepage<D>> stage, double maximum_step,
-                            SeepageBoundary boundary);
+                            SeepageBoundary boundary, bool water_weight);
   // The hydraulic steps taken during the dynamic run, and the current one (s).
   long dynamic_hydraulic_steps() const { return dynamic_hydraulic_steps_; }
   double dynamic_hydraulic_step() const { return hydraulic_step_; }
@@ -238,8 +240,15 @@ class Engine {
   std::unique_ptr<terms::Seepage<D>> seepage_;
   // The staggered coupling (hydro_mechanics.cpp).
   void hydro_mechanical_step();
-  // The stage's Bishop pressure and suction handed to the mechanics.
+  // The stage's Bishop pressure and suction handed to the mechanics, and with the water's
+  // weight on, its liquid content to the particles' masses.
   void take_pressures_from_stage();
+  // The water's weight: each soil particle's solid mass (its mass less rho_l times the stage's
+  // liquid content when the stage is attached), and the masses of the stage's contents now, at
+  // constant particle volume (mass and density scaled together).
+  void weigh_solids();
+  void weigh_liquid();
+  std::vector<double> solid_mass_;  // empty: the particles keep their masses
   // One mechanical step, and the hydraulic step when its time has come (seep_during_dynamics).
   void dynamic_seepage_step();
   double next_hydraulic_step();

@@ -77,6 +77,7 @@ void Engine<D>::couple_seepage(std::unique_ptr<terms::Seepage<D>> seepage,
   if (coupling.time_step > 0.0) time_step_ = std::min(time_step_, coupling.time_step);
   coupling_ = coupling;
   coupled_ = true;
+  if (coupling.water_weight) weigh_solids();
 }
 
 template <int D>
@@ -90,6 +91,37 @@ void Engine<D>::take_pressures_from_stage() {
         stage.saturation()[i], stage.pressure()[i], stage.air_pressure()[i]);
     suction_[i] = stage.suction(i);
   }
+  if (!solid_mass_.empty()) weigh_liquid();
+}
+
+template <int D>
+void Engine<D>::weigh_solids() {
+  const terms::Seepage<D>& stage = *seepage_;
+  const double liquid_density = stage.material().liquid_density;
+  solid_mass_.resize(particles_.soil_count);
+  for (std::size_t i = 0; i < solid_mass_.size(); ++i) {
+    solid_mass_[i] = particles_.mass[i] - liquid_density * stage.content()[i];
+    if (!(solid_mass_[i] > 0.0)) {
+      throw InputError("sph: [hydraulics] water_weight: soil particle " + std::to_string(i) +
+                       " holds more water (" +
+                       std::to_string(liquid_density * stage.content()[i]) +
+                       " kg) than its mass of the file's density (" +
+                       std::to_string(particles_.mass[i]) +
+                       " kg): expected [material] density to be the mixture's at the start, "
+                       "above porosity * S_r * liquid_density");
+    }
+  }
+}
+
+template <int D>
+void Engine<D>::weigh_liquid() {
+  const terms::Seepage<D>& stage = *seepage_;
+  const double liquid_density = stage.material().liquid_density;
+  for (std::size_t i = 0; i < solid_mass_.size(); ++i) {
+    const double mass = solid_mass_[i] + liquid_density * stage.content()[i];
+    particles_.density[i] *= mass / particles_.mass[i];
+    particles_.mass[i] = mass;
+  }
 }
 
 template <int D>
@@ -102,7 +134,7 @@ void Engine<D>::relax_to_stage() {
 
 template <int D>
 void Engine<D>::seep_during_dynamics(std::unique_ptr<terms::Seepage<D>> stage, double maximum_step,
-                                     SeepageBoundary boundary) {
+                                     SeepageBoundary boundary, bool water_weight) {
   if (settings_.integrator != Integrator::leap_frog || coupled_) {
     throw InputError("sph: seepage during a dynamic run needs an uncoupled leap-frog engine");
   }
@@ -110,6 +142,7 @@ void Engine<D>::seep_during_dynamics(std::unique_ptr<terms::Seepage<D>> stage, d
   stage->relink(particles_, walls_, search_, kernel_);
   if (boundary) boundary(*stage);
   seepage_ = std::move(stage);
+  if (water_weight) weigh_solids();
   seepage_boundary_ = std::move(boundary);
   hydraulic_maximum_ = maximum_step;
   hydraulic_step_ = next_hydraulic_step();
@@ -174,9 +207,13 @@ template void Engine<3>::couple_seepage(std::unique_ptr<terms::Seepage<3>>,
 template void Engine<2>::relax_to_stage();
 template void Engine<3>::relax_to_stage();
 template void Engine<2>::seep_during_dynamics(std::unique_ptr<terms::Seepage<2>>, double,
-                                              SeepageBoundary);
+                                              SeepageBoundary, bool);
 template void Engine<3>::seep_during_dynamics(std::unique_ptr<terms::Seepage<3>>, double,
-                                              SeepageBoundary);
+                                              SeepageBoundary, bool);
+template void Engine<2>::weigh_solids();
+template void Engine<3>::weigh_solids();
+template void Engine<2>::weigh_liquid();
+template void Engine<3>::weigh_liquid();
 template void Engine<2>::take_pressures_from_stage();
 template void Engine<3>::take_pressures_from_stage();
 template double Engine<2>::next_hydraulic_step();

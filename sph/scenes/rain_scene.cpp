@@ -70,6 +70,7 @@ class RainScene final : public Scene<2> {
          << spec_.seepage.air_fingerprint(spec_.hydraulic);
     // Only when on, so that a run without it keeps the checkpoints of the runs before the key.
     if (spec_.runout_seepage) text << " runout_seepage=1 runout_step=" << spec_.runout_time_step;
+    if (spec_.coupling.water_weight) text << " water_weight=1";
     return text.str();
   }
   const Model& model() const override { return *spec_.model; }
@@ -121,6 +122,7 @@ class RainScene final : public Scene<2> {
       particles.position[i] = carried_.position[i];
       particles.velocity[i] = carried_.velocity[i];
       particles.displacement[i] = carried_.displacement[i];
+      particles.mass[i] = carried_.mass[i];  // with the water's weight, the failure's
       particles.density[i] = carried_.density[i];
       particles.state[i] = carried_.state[i];
       particles.strain[i] = carried_.strain[i];
@@ -133,7 +135,8 @@ class RainScene final : public Scene<2> {
     if (stage) {
       engine->seep_during_dynamics(
           std::move(stage), runout_hydraulic_maximum(),
-          [this](terms::Seepage<2>& stage) { rain_on_open_surface(stage); });
+          [this](terms::Seepage<2>& stage) { rain_on_open_surface(stage); },
+          spec_.coupling.water_weight);
     }
     return engine;
   }

@@ -46,8 +46,14 @@ struct CouplingParameters {
   // skeleton_compressibility): without it a saturated particle's storage is n / K_l and the
   // hydraulic step falls to milliseconds where water ponds (docs/validation.md, Rainfall slope).
   bool fixed_stress_storage = true;
+  // The liquid's weight in the mixture: each soil particle's mass is its solid mass plus
+  // rho_l times its liquid content, so the mixture density (1 - n) rho_s + n S_r rho_l of Eq 6.38
+  // follows the wetting (the file's density is the mixture's at the initial state). false: the
+  // particles keep the file's density whatever water they take in.
+  bool water_weight = true;
   static CouplingParameters read(ConfigSection& hydraulics) {
     CouplingParameters parameters;
+    parameters.water_weight = hydraulics.boolean_or("water_weight", parameters.water_weight);
     parameters.fixed_stress_storage =
         hydraulics.boolean_or("fixed_stress_storage", parameters.fixed_stress_storage);
     parameters.time_step =

@@ -280,3 +280,89 @@ TEST_CASE("pore pressure: a hydrostatic saturated column carries (gamma - gamma_
   const double weight = kDensity * start.size() * kSpacing * kSpacing * kGravity;
   CHECK(reaction == Approx(weight).epsilon(0.01));
 }
+
+namespace {
+// The column of the test below after its soak: what it asserts, and the base's reaction.
+struct Soaked {
+  double start_mass, mass, inflow, volume, reaction;
+  RowErrors errors;
+};
+Soaked soak(bool weighed, double suction, double slope, double porosity, double bulk,
+            double density) {
+  auto engine = scenes::make_unsaturated_engine(settings(true), table(model_from(kElastic)),
+                                                confined_column(scenes::InitialStress::none));
+  const std::vector<Point> start = soil_positions(*engine);
+  terms::HydraulicMaterial water;
+  water.retention.law = RetentionCurve::Law::linear;
+  water.retention.linear.slope = slope;
+  water.permeability.liquid = 1e-6;
+  water.porosity = porosity;
+  water.liquid_bulk_modulus = bulk;
+  terms::SeepageParameters hydraulics;
+  terms::CouplingParameters coupling;
+  coupling.minimum_steps = 500;
+  coupling.maximum_steps = 40000;
+  coupling.kinetic_energy_ratio = 1e-6;
+  coupling.water_weight = weighed;
+  engine->couple_seepage(std::make_unique<terms::Seepage<2>>(
+                             water, hydraulics, std::vector<double>(start.size(), -suction),
+                             std::vector<terms::WallHydraulics>(engine->walls().size())),
+                         coupling);
+  auto soil_mass = [&] {
+    double mass = 0.0;
+    for (std::size_t i = 0; i < start.size(); ++i) mass += engine->particles().mass[i];
+    return mass;
+  };
+  Soaked soaked{};
+  engine->relax_to_stage();
+  soaked.start_mass = soil_mass();
+  std::vector<std::size_t> all(start.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  engine->coupled_seepage()->hold_only(all, 0.0);
+  engine->relax_to_stage();
+  REQUIRE(engine->relaxation().last_settled);
+  soaked.mass = soil_mass();
+  soaked.inflow = engine->seepage()->boundary_inflow();
+  soaked.volume = engine->soil_volume();
+  for (const auto& wall : engine->walls()) {
+    if (wall.axis == 1 && wall.side > 0.0) soaked.reaction -= wall.reaction.y();
+  }
+  soaked.errors = row_errors(*engine, start, 4.8 * kSpacing, density * kGravity * kHeight,
+                             [&](double y0) { return -density * kGravity * (kHeight - y0); });
+  return soaked;
+}
+}  // namespace
+
+TEST_CASE("pore pressure: the water a column takes in is weighed into the mixture's weight",
+          "[sph][unsaturated]") {
+  // A column at 100 kPa of suction on the linear curve S_r = 1 - a_s s (Eq 6.77; S_r0 = 0.8)
+  // is soaked to p_l = 0 (S_r = 1) at once and relaxed. Without elevation head a uniform
+  // pressure is steady, so the held pressure is the whole flow. Its mixture density is then
+  // that of Eq 6.38 wet: rho0 + rho_l n (Theta_1 - Theta_0) per unit volume, Theta = S_r
+  // exp(p_l / K_l) the liquid content per pore volume of Eq 6.26 (computed here from the
+  // curve's formula), 3 % above the file's; p^F = 0, so sigma' = sigma.
+  const double suction = 1.0e5, slope = 2.0e-6, porosity = 0.3, bulk = 2.15e9;
+  const double wet_density =
+      kDensity + 1000.0 * porosity * (1.0 - (1.0 - slope * suction) * std::exp(-suction / bulk));
+  const double volume = kWidth * kHeight;  // the particles' at the start
+  const Soaked wet = soak(true, suction, slope, porosity, bulk, wet_density);
+  const Soaked dry = soak(false, suction, slope, porosity, bulk, kDensity);
+  for (const Soaked* run : {&wet, &dry}) {
+    CHECK(run->start_mass == Approx(kDensity * volume).epsilon(1e-14));  // the file's density
+    CHECK(run->inflow == Approx((wet_density - kDensity) / 1000.0 * volume).epsilon(1e-12));
+    // The particles keep their volumes (mass and density scaled together), less the elastic
+    // settlement (7e-4): the water's weight at constant density would add 3 %.
+    CHECK(run->volume == Approx(volume).epsilon(2e-3));
+  }
+  CHECK(wet.mass == Approx(kDensity * volume + 1000.0 * wet.inflow).epsilon(1e-13));
+  CHECK(dry.mass == Approx(kDensity * volume).epsilon(1e-14));
+  // The base's reaction reads 1 % low in both runs (measured 0.990 of the weight), so the water's
+  // weight is asserted in the ratio of the two, to 0.1 % of the 3 % it adds.
+  CHECK(wet.reaction == Approx(wet_density * volume * kGravity).epsilon(0.015));
+  CHECK(dry.reaction == Approx(kDensity * volume * kGravity).epsilon(0.015));
+  CHECK(wet.reaction / dry.reaction == Approx(wet_density / kDensity).epsilon(1e-3));
+  INFO("sigma_yy error " << wet.errors.vertical << " wet, " << dry.errors.vertical
+                         << " dry (of rho g H)");
+  CHECK(wet.errors.vertical < 0.03);
+  CHECK(dry.errors.vertical < 0.03);
+}
