@@ -43,6 +43,8 @@ testing::UnsaturatedSlopeSoil table_6_4_soil() {
   soil.n = 1.6;
   soil.saturation_max = 0.9;
   soil.angle = 40.0;
+  soil.porosity = 0.382;  // the water's weight, from the example's 2.5 kPa start
+  soil.initial_suction = 2.5e3;
   return soil;
 }
 // The plane along the frame: the layer's 1 m normal to it, in vertical depth.

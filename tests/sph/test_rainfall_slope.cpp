@@ -68,6 +68,8 @@ testing::UnsaturatedSlopeSoil table_6_3_soil() {
   soil.alpha = 1.496e-5;
   soil.n = 1.2;
   soil.angle = 45.0;
+  soil.porosity = 0.35;  // the water's weight, from the example's 100 kPa start
+  soil.initial_suction = 1.0e5;
   return soil;
 }
 
@@ -95,18 +97,20 @@ std::vector<std::array<double, 3>> read_snapshot(const std::string& path) {
   return rows;
 }
 
-// The smallest factor over planes at the middle of the face, from 1.5 dx (below the row the rain
-// holds) to a quarter of the face's length (planes long against their depth, where the infinite
-// slope stands for the face), the suction at each depth the inverse-distance mean of the
-// particles within 0.75 dx of the point on the face's normal.
+// The smallest factor over planes parallel to the face at the middle of the face, at normal
+// depths d from 1.5 dx (below the row the rain holds) to a quarter of the face's length (planes
+// long against their depth, where the infinite slope stands for the face); a plane at normal
+// depth d is at vertical depth d / cos(beta). The suction at each depth is the inverse-distance
+// mean of the particles within 0.75 dx of the point on the face's normal, and the soil above
+// the plane weighs its mean unit weight over the normal from 0.25 dx (taken up to the face).
 double smallest_factor(const std::vector<std::array<double, 3>>& particles,
                        const testing::UnsaturatedSlopeSoil& soil) {
   const double dx = 0.2, height = 2.0, crest = 2.0, foundation = 1.0;
   const double beta = degrees(soil.angle);
   const double face = height / std::sin(beta);
   const double x0 = crest + 0.5 * height / std::tan(beta), y0 = foundation + 0.5 * height;
-  double smallest = INFINITY;
-  for (double depth = 1.5 * dx; depth <= 0.25 * face + 1e-9; depth += 0.25 * dx) {
+  const double step = 0.25 * dx;
+  auto suction_at = [&](double depth) {
     const double x = x0 - depth * std::sin(beta), y = y0 - depth * std::cos(beta);
     double weighted = 0.0, weights = 0.0;
     for (const auto& p : particles) {
@@ -117,21 +121,76 @@ double smallest_factor(const std::vector<std::array<double, 3>>& particles,
       weights += w;
     }
     REQUIRE(weights > 0.0);
-    smallest = std::min(smallest, testing::infinite_slope_factor(soil, depth, weighted / weights));
+    return weighted / weights;
+  };
+  double smallest = INFINITY;
+  double previous = testing::unit_weight_at(soil, suction_at(step));
+  double weight = previous * step;  // of the soil above, per unit area of the plane
+  for (double depth = 2.0 * step; depth <= 0.25 * face + 1e-9; depth += step) {
+    const double suction = suction_at(depth);
+    const double unit_weight = testing::unit_weight_at(soil, suction);
+    weight += 0.5 * (previous + unit_weight) * step;
+    previous = unit_weight;
+    if (depth < 1.5 * dx - 1e-9) continue;
+    smallest = std::min(smallest, testing::infinite_slope_factor(soil, depth / std::cos(beta),
+                                                                 suction, weight / depth));
   }
   return smallest;
 }
 
+// Bishop's simplified factor of the small slope (scene_test_support.hpp): the smallest over
+// circles whose slip mass is at least 1.5 dx deep somewhere (a shallower one lies in the row the
+// rain holds), the suction of a point the inverse-distance mean of the particles within 0.75 dx
+// (the nearest particle's beyond them), tabulated on a 5 cm grid.
+double smallest_circle_factor(const std::vector<std::array<double, 3>>& particles,
+                              const testing::UnsaturatedSlopeSoil& soil) {
+  const double dx = 0.2, height = 2.0, crest = 2.0, toe = 2.0, foundation = 1.0;
+  const double run = height / std::tan(degrees(soil.angle)), length = crest + run + toe;
+  const double cell = 0.05;
+  const int columns = static_cast<int>(std::lround(length / cell)) + 1;
+  const int rows = static_cast<int>(std::lround((foundation + height) / cell)) + 1;
+  std::vector<double> table(static_cast<std::size_t>(columns) * rows);
+  for (int i = 0; i < columns; ++i) {
+    for (int j = 0; j < rows; ++j) {
+      double weighted = 0.0, weights = 0.0, nearest = INFINITY, nearest_suction = 0.0;
+      for (const auto& p : particles) {
+        const double distance = std::hypot(p[0] - i * cell, p[1] - j * cell);
+        if (distance < nearest) nearest = distance, nearest_suction = p[2];
+        if (distance > 0.75 * dx) continue;
+        const double w = 1.0 / std::max(distance, 1e-9);
+        weighted += w * p[2];
+        weights += w;
+      }
+      table[static_cast<std::size_t>(i) * rows + j] =
+          weights > 0.0 ? weighted / weights : nearest_suction;
+    }
+  }
+  testing::SlopeSection section;
+  section.x_max = length;
+  section.surface = [=](double x) {
+    return foundation + std::clamp(height - (x - crest) * height / run, 0.0, height);
+  };
+  section.suction = [&](double x, double y) {
+    const int i = std::clamp(static_cast<int>(std::lround(x / cell)), 0, columns - 1);
+    const int j = std::clamp(static_cast<int>(std::lround(y / cell)), 0, rows - 1);
+    return table[static_cast<std::size_t>(i) * rows + j];
+  };
+  const testing::CircleGrid grid{crest, length + 0.8, foundation + 1.0, 8.0};
+  return testing::smallest_bishop_factor(soil, section, grid, 1.5 * dx);
+}
+
 // The time and the factor of every suction snapshot a run of the small slope lists.
 struct SnapshotFactor {
-  double time, factor;
+  double time, factor, infinite_slope;  // Bishop's simplified, the infinite slope's
 };
 std::vector<SnapshotFactor> factors_of(const std::string& folder, const nlohmann::json& summary) {
   std::vector<SnapshotFactor> factors;
   for (const auto& snapshot : summary["suction_snapshots"]) {
     const std::string file = folder + "/" + snapshot["file"].get<std::string>();
-    factors.push_back(
-        {snapshot["time"].get<double>(), smallest_factor(read_snapshot(file), table_6_3_soil())});
+    const std::vector<std::array<double, 3>> particles = read_snapshot(file);
+    factors.push_back({snapshot["time"].get<double>(),
+                       smallest_circle_factor(particles, table_6_3_soil()),
+                       smallest_factor(particles, table_6_3_soil())});
   }
   return factors;
 }
@@ -227,15 +286,18 @@ TEST_CASE("rainfall-slope: the face fails when the rain has taken its suction, n
   {  // the criterion beside the run, for scripts/rainfall-slope-failure.sh's figure: the rain's
      // snapshots stop at the failure (its own time), the control's run on (NaN: not taken)
     std::ofstream out(testing::output_folder("rainfall_small") + "/factor_of_safety.csv");
-    out << "time,rain,control,failure_time\n";
+    out << "time,rain,control,failure_time,rain_infinite_slope,control_infinite_slope\n";
     const std::size_t rained = failure < 0.0 ? rain.size() : rain.size() - 1;
     for (std::size_t k = 0; k <= control.size(); ++k) {
       if (k == rained && failure >= 0.0) {  // the failure's own, in time order
-        out << failure << ',' << rain.back().factor << ",NaN," << failure << '\n';
+        out << failure << ',' << rain.back().factor << ",NaN," << failure << ','
+            << rain.back().infinite_slope << ",NaN\n";
       }
       if (k == control.size()) break;
       out << kSnapshotTimes[k] << ',' << (k < rained ? rain[k].factor : NAN) << ','
-          << control[k].factor << ',' << failure << '\n';
+          << control[k].factor << ',' << failure << ','
+          << (k < rained ? rain[k].infinite_slope : NAN) << ',' << control[k].infinite_slope
+          << '\n';
     }
   }
   // Without rain the suction holds and so does the slope: one relaxation, no failure, the
@@ -255,14 +317,24 @@ TEST_CASE("rainfall-slope: the face fails when the rain has taken its suction, n
   CHECK(rain[after - 1].time <= failure);
   std::size_t crossing = 0;  // the first snapshot the criterion calls unstable
   while (crossing < rain.size() && rain[crossing].factor >= 1.0) ++crossing;
-  std::vector<double> factors;
-  for (const SnapshotFactor& snapshot : rain) factors.push_back(snapshot.factor);
-  CAPTURE(failure, factors);
+  std::vector<double> factors, infinite_slope;
+  for (const SnapshotFactor& snapshot : rain) {
+    factors.push_back(snapshot.factor);
+    infinite_slope.push_back(snapshot.infinite_slope);
+  }
+  CAPTURE(failure, factors, infinite_slope);
   CHECK(rain[0].factor > 2.0);
   REQUIRE(crossing > 0);
   REQUIRE(crossing <= after);
   CHECK(failure > rain[crossing - 1].time);
-  CHECK(rain[after].factor > 0.85);
+  CHECK(rain[after].factor > 0.9);
+  // The infinite slope, which leaves out the resistance of the slip's ends, crosses 1 before
+  // Bishop's factor does.
+  std::size_t infinite_crossing = 0;
+  while (infinite_crossing < rain.size() && rain[infinite_crossing].infinite_slope >= 1.0) {
+    ++infinite_crossing;
+  }
+  CHECK(infinite_crossing < crossing);
   // The slip zone is the wetted zone: its suction at failure is a small part of the start's.
   CHECK(wet["slip_zone_suction_at_failure"].get<double>() < 0.1 * 100.0e3);
 }
