@@ -103,8 +103,7 @@ void Engine<D>::weigh_solids() {
     solid_mass_[i] = particles_.mass[i] - liquid_density * stage.content()[i];
     if (!(solid_mass_[i] > 0.0)) {
       throw InputError("sph: [hydraulics] water_weight: soil particle " + std::to_string(i) +
-                       " holds more water (" +
-                       std::to_string(liquid_density * stage.content()[i]) +
+                       " holds more water (" + std::to_string(liquid_density * stage.content()[i]) +
                        " kg) than its mass of the file's density (" +
                        std::to_string(particles_.mass[i]) +
                        " kg): expected [material] density to be the mixture's at the start, "

@@ -135,8 +135,8 @@ inline double unit_weight_at(const UnsaturatedSlopeSoil& soil, double suction) {
 
 // FS of a plane at vertical depth z with the suction `suction` on it, under soil of mean unit
 // weight `unit_weight` above it.
-inline double infinite_slope_factor(const UnsaturatedSlopeSoil& soil, double depth,
-                                    double suction, double unit_weight) {
+inline double infinite_slope_factor(const UnsaturatedSlopeSoil& soil, double depth, double suction,
+                                    double unit_weight) {
   const double s = std::max(suction, 0.0);
   const double degree = M_PI / 180.0;
   const double friction = (soil.friction + soil.a * s / soil.p_atm) * degree;
@@ -225,8 +225,8 @@ inline double bishop_factor(const UnsaturatedSlopeSoil& soil, const SlopeSection
   for (int iteration = 0; iteration < 100; ++iteration) {
     double resisting = 0.0;
     for (const Slice& slice : parts) {
-      const double m = std::cos(slice.alpha) *
-                       (1.0 + std::tan(slice.alpha) * slice.strength.friction / factor);
+      const double m =
+          std::cos(slice.alpha) * (1.0 + std::tan(slice.alpha) * slice.strength.friction / factor);
       resisting += (slice.strength.cohesion * width + slice.weight * slice.strength.friction) / m;
     }
     const double next = resisting / driving;
@@ -244,9 +244,8 @@ struct CircleGrid {
   int centres = 24;
   double radius_step = 0.25;
 };
-inline double smallest_bishop_factor(const UnsaturatedSlopeSoil& soil,
-                                     const SlopeSection& section, const CircleGrid& grid,
-                                     double minimum_depth) {
+inline double smallest_bishop_factor(const UnsaturatedSlopeSoil& soil, const SlopeSection& section,
+                                     const CircleGrid& grid, double minimum_depth) {
   double smallest = INFINITY;
   for (int i = 0; i <= grid.centres; ++i) {
     const double xc = grid.x0 + (grid.x1 - grid.x0) * i / grid.centres;
