@@ -40,8 +40,8 @@ const std::string kFailureExample =
     std::string(SHEARBAND_SOURCE_DIR) + "/examples/sph/rainfall-slope-failure.toml";
 const std::vector<std::string> kSmall = {"loading.runout_duration=0.05", "output.frames=0",
                                          "output.plots=false"};
-const std::vector<double> kSnapshotTimes = {0.0,    300.0,  600.0,  900.0,  1200.0, 1500.0,
-                                            1800.0, 2000.0, 2200.0, 2400.0, 2600.0, 3000.0};
+const std::vector<double> kSnapshotTimes = {0.0,    300.0,  600.0,  900.0,  1200.0, 1300.0, 1400.0,
+                                            1500.0, 1600.0, 1800.0, 2000.0, 2400.0, 3000.0};
 
 nlohmann::json run_slope(const std::string& name, std::vector<std::string> overrides,
                          const std::vector<std::string>& base = kCoarse,
@@ -97,11 +97,32 @@ std::vector<std::array<double, 3>> read_snapshot(const std::string& path) {
   return rows;
 }
 
+// The suction at (x, y): the mean of the particles' with Wendland's C2 weight (1 - r/R)^4 (1 + 4
+// r/R) over R = dx, which goes to zero at R so that a particle moving across R does not make the
+// value jump (an inverse-distance mean with a hard cut-off moved a factor of safety by 1.5 % when
+// the particles moved by 0.25 mm); the nearest particle's where none is within R. R = 1.5 dx
+// smooths the wetting front more and raises the factors by about 3 %.
+double suction_near(const std::vector<std::array<double, 3>>& particles, double x, double y,
+                    double dx) {
+  const double radius = dx;
+  double weighted = 0.0, weights = 0.0, nearest = INFINITY, nearest_suction = 0.0;
+  for (const auto& p : particles) {
+    const double distance = std::hypot(p[0] - x, p[1] - y);
+    if (distance < nearest) nearest = distance, nearest_suction = p[2];
+    if (distance >= radius) continue;
+    const double q = distance / radius;
+    const double w = std::pow(1.0 - q, 4) * (1.0 + 4.0 * q);
+    weighted += w * p[2];
+    weights += w;
+  }
+  return weights > 0.0 ? weighted / weights : nearest_suction;
+}
+
 // The smallest factor over planes parallel to the face at the middle of the face, at normal
 // depths d from 1.5 dx (below the row the rain holds) to a quarter of the face's length (planes
 // long against their depth, where the infinite slope stands for the face); a plane at normal
-// depth d is at vertical depth d / cos(beta). The suction at each depth is the inverse-distance
-// mean of the particles within 0.75 dx of the point on the face's normal, and the soil above
+// depth d is at vertical depth d / cos(beta). The suction at each depth is suction_near's at the
+// point on the face's normal, and the soil above
 // the plane weighs its mean unit weight over the normal from 0.25 dx (taken up to the face).
 double smallest_factor(const std::vector<std::array<double, 3>>& particles,
                        const testing::UnsaturatedSlopeSoil& soil) {
@@ -111,17 +132,7 @@ double smallest_factor(const std::vector<std::array<double, 3>>& particles,
   const double x0 = crest + 0.5 * height / std::tan(beta), y0 = foundation + 0.5 * height;
   const double step = 0.25 * dx;
   auto suction_at = [&](double depth) {
-    const double x = x0 - depth * std::sin(beta), y = y0 - depth * std::cos(beta);
-    double weighted = 0.0, weights = 0.0;
-    for (const auto& p : particles) {
-      const double distance = std::hypot(p[0] - x, p[1] - y);
-      if (distance > 0.75 * dx) continue;
-      const double w = 1.0 / std::max(distance, 1e-9);
-      weighted += w * p[2];
-      weights += w;
-    }
-    REQUIRE(weights > 0.0);
-    return weighted / weights;
+    return suction_near(particles, x0 - depth * std::sin(beta), y0 - depth * std::cos(beta), dx);
   };
   double smallest = INFINITY;
   double previous = testing::unit_weight_at(soil, suction_at(step));
@@ -140,8 +151,7 @@ double smallest_factor(const std::vector<std::array<double, 3>>& particles,
 
 // Bishop's simplified factor of the small slope (scene_test_support.hpp): the smallest over
 // circles whose slip mass is at least 1.5 dx deep somewhere (a shallower one lies in the row the
-// rain holds), the suction of a point the inverse-distance mean of the particles within 0.75 dx
-// (the nearest particle's beyond them), tabulated on a 5 cm grid.
+// rain holds), the suction of a point suction_near's, tabulated on a 5 cm grid.
 double smallest_circle_factor(const std::vector<std::array<double, 3>>& particles,
                               const testing::UnsaturatedSlopeSoil& soil) {
   const double dx = 0.2, height = 2.0, crest = 2.0, toe = 2.0, foundation = 1.0;
@@ -152,17 +162,8 @@ double smallest_circle_factor(const std::vector<std::array<double, 3>>& particle
   std::vector<double> table(static_cast<std::size_t>(columns) * rows);
   for (int i = 0; i < columns; ++i) {
     for (int j = 0; j < rows; ++j) {
-      double weighted = 0.0, weights = 0.0, nearest = INFINITY, nearest_suction = 0.0;
-      for (const auto& p : particles) {
-        const double distance = std::hypot(p[0] - i * cell, p[1] - j * cell);
-        if (distance < nearest) nearest = distance, nearest_suction = p[2];
-        if (distance > 0.75 * dx) continue;
-        const double w = 1.0 / std::max(distance, 1e-9);
-        weighted += w * p[2];
-        weights += w;
-      }
       table[static_cast<std::size_t>(i) * rows + j] =
-          weights > 0.0 ? weighted / weights : nearest_suction;
+          suction_near(particles, i * cell, j * cell, dx);
     }
   }
   testing::SlopeSection section;
@@ -213,7 +214,7 @@ TEST_CASE("rainfall-slope: the start stands under its suction, rain lowers it fr
   // and the slope moves by its elastic settlement only: the weight of the 12 m crest over E,
   // rho g H^2 / E = 0.019 m, and a suction shrinkage S_r s H / E of the same order.
   CHECK_FALSE(dry["failed"].get<bool>());
-  CHECK(dry["relaxations"].get<long>() == 1);
+  CHECK(dry["unsettled"].get<long>() == 0);
   CHECK(dry["max_displacement"].get<double>() < 0.05);
   CHECK(last_rain_value(testing::output_folder("rainfall_control"), "boundary_inflow") == 0.0);
   // With rain: the surface held at 1 kPa, water entering, the suction just below it falling far
@@ -300,23 +301,24 @@ TEST_CASE("rainfall-slope: the face fails when the rain has taken its suction, n
           << '\n';
     }
   }
-  // Without rain the suction holds and so does the slope: one relaxation, no failure, the
-  // criterion far above 1 all the time, at every requested time.
+  // Without rain the suction holds and so does the slope: no failure, nothing moves beyond the
+  // elastic settlement (of the order of rho g H^2 / E over the 3 m from the base to the crest),
+  // the criterion far above 1 all the time, at every requested time.
   CHECK_FALSE(dry["failed"].get<bool>());
-  CHECK(dry["relaxations"].get<long>() == 1);
+  CHECK(dry["max_displacement"].get<double>() < 3.0 * 2700.0 * 9.81 * 3.0 * 3.0 / 200.0e6);
   CHECK(control.size() == kSnapshotTimes.size());
   for (const SnapshotFactor& snapshot : control) CHECK(snapshot.factor > 2.0);
-  // With rain: the slope fails inside the rain, not before the criterion has crossed 1 and
-  // before it has fallen far below (the failure is noticed at a relaxation, which comes when some
-  // suction has moved by 20 kPa: the staggered scheme's lag). The rain's snapshots are the
-  // requested times before the failure and the failure's own, the last.
+  // With rain: the slope fails inside the rain, when limit equilibrium of the suction it has
+  // then puts the face at its limit, within 5 % (the SPH strength of a dry slope is within 5 % of
+  // limit equilibrium, docs/slopes.md; measured 1.011). Not before, so the slope did not fail
+  // while the criterion still gave it a margin: every earlier snapshot's factor is above the
+  // failure's. The rain's snapshots are the requested times before the failure and the
+  // failure's own, the last.
   REQUIRE(wet["failed"].get<bool>());
   REQUIRE(rain.size() >= 2);
   const std::size_t after = rain.size() - 1;  // the state at failure
   CHECK(rain[after].time == failure);
   CHECK(rain[after - 1].time <= failure);
-  std::size_t crossing = 0;  // the first snapshot the criterion calls unstable
-  while (crossing < rain.size() && rain[crossing].factor >= 1.0) ++crossing;
   std::vector<double> factors, infinite_slope;
   for (const SnapshotFactor& snapshot : rain) {
     factors.push_back(snapshot.factor);
@@ -324,17 +326,12 @@ TEST_CASE("rainfall-slope: the face fails when the rain has taken its suction, n
   }
   CAPTURE(failure, factors, infinite_slope);
   CHECK(rain[0].factor > 2.0);
-  REQUIRE(crossing > 0);
-  REQUIRE(crossing <= after);
-  CHECK(failure > rain[crossing - 1].time);
-  CHECK(rain[after].factor > 0.9);
-  // The infinite slope, which leaves out the resistance of the slip's ends, crosses 1 before
-  // Bishop's factor does.
-  std::size_t infinite_crossing = 0;
-  while (infinite_crossing < rain.size() && rain[infinite_crossing].infinite_slope >= 1.0) {
-    ++infinite_crossing;
+  CHECK(rain[after].factor == Approx(1.0).margin(0.05));
+  for (std::size_t k = 0; k < after; ++k) {
+    if (rain[k].time < failure) CHECK(rain[k].factor > rain[after].factor);
   }
-  CHECK(infinite_crossing < crossing);
+  // The infinite slope, which leaves out the resistance of the slip's ends, is below 1 by then.
+  CHECK(rain[after].infinite_slope < 1.0);
   // The slip zone is the wetted zone: its suction at failure is a small part of the start's.
   CHECK(wet["slip_zone_suction_at_failure"].get<double>() < 0.1 * 100.0e3);
 }
