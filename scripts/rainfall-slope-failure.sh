@@ -5,7 +5,7 @@
 #      examples/sph/rainfall-slope-failure.toml with and without rain, and the factors of safety
 #      of the suction it measured (Bishop's simplified circles, and the infinite slope), left in
 #      factor_of_safety.csv beside the run;
-#   2. the same slope with its 1 s run-out and figures (suction contours, deviatoric strain);
+#   2. the example as shipped (10 s run-out) and its figures (suction contours, deviatoric strain);
 #   3. the figures: docs/figures/rainfall-slope-factor-of-safety.png and the run's two, copied
 #      to docs/figures/rainfall-slope-failure-{suction,strain}.png.
 # Usage: scripts/rainfall-slope-failure.sh [build-dir]; OUT=dir keeps the run (default a
