@@ -214,7 +214,7 @@ TEST_CASE("rainfall-slope: the start stands under its suction, rain lowers it fr
   // and the slope moves by its elastic settlement only: the weight of the 12 m crest over E,
   // rho g H^2 / E = 0.019 m, and a suction shrinkage S_r s H / E of the same order.
   CHECK_FALSE(dry["failed"].get<bool>());
-  CHECK(dry["unsettled"].get<long>() == 0);
+  CHECK(dry["relaxations"].get<long>() == 1);
   CHECK(dry["max_displacement"].get<double>() < 0.05);
   CHECK(last_rain_value(testing::output_folder("rainfall_control"), "boundary_inflow") == 0.0);
   // With rain: the surface held at 1 kPa, water entering, the suction just below it falling far
@@ -225,8 +225,10 @@ TEST_CASE("rainfall-slope: the start stands under its suction, rain lowers it fr
   CHECK(wet["relaxations"].get<long>() >= 2);
 }
 
-TEST_CASE("rainfall-slope: refuses a slope without gravity and snapshots after the rain",
-          "[sph][scene][unsaturated]") {
+TEST_CASE(
+    "rainfall-slope: refuses a slope without gravity, snapshots after the rain, water heavier than "
+    "the soil",
+    "[sph][scene][unsaturated]") {
   sph::RunOptions options;
   options.directory = testing::output_folder("rainfall_bad");
   CHECK_THROWS_WITH(testing::run_file(kExample, {"sph.gravity=false"}, options),
@@ -235,6 +237,16 @@ TEST_CASE("rainfall-slope: refuses a slope without gravity and snapshots after t
                     Catch::Contains("suction_times"));
   CHECK_THROWS_WITH(testing::run_file(kExample, {"loading.rain_suction=-1.0"}, options),
                     Catch::Contains("rain_suction"));
+  // With the water's weight the file's density is the mixture's at the start, so it must be
+  // above n S_r rho_l (0.35 x 0.60 x 1000 = 210 kg/m3 at 800 kPa on Table 6.3's curve).
+  CHECK_THROWS_WITH(testing::run_file(kExample, {"material.density=150.0"}, options),
+                    Catch::Contains("water_weight"));
+  CHECK_NOTHROW(
+      testing::run_file(kExample,
+                        {"material.density=150.0", "hydraulics.water_weight=false",
+                         "loading.duration=1.0", "loading.runout_duration=0.001",
+                         "output.suction_times=[0.0]", "output.frames=0", "output.plots=false"},
+                        options));
 }
 
 TEST_CASE("rainfall-slope: a stopped run resumes to the same history and frames",
