@@ -116,7 +116,10 @@ struct ConfiningBoundary : TermBase<D> {
   void body_forces(RateContext<D>& context);
 
   void save(std::ostream& out) const { binary::put_vector(out, reference_); }
-  void restore(std::istream& in, std::size_t soil) { binary::get_vector(in, reference_, soil); }
+  // An inactive term saved no |l^0|.
+  void restore(std::istream& in, std::size_t soil) {
+    binary::get_vector(in, reference_, this->active ? soil : 0);
+  }
 
  private:
   void mark_surface_zone(const RateContext<D>& context, double threshold);
