@@ -11,8 +11,11 @@
 namespace shearband::sph {
 
 namespace {
-// "SHBNDSP2": the second layout, with the particles' material indices.
-constexpr unsigned long long kEngineMagic = 0x5348424e44535032ULL;
+// "SHBNDSP3": the third layout, with the particles' original indices after the material
+// indices (a reordered engine saves its particles in their current order).
+constexpr unsigned long long kEngineMagic = 0x5348424e44535033ULL;
+// "SHBNDSP2", the layout before: read as a run that never reordered.
+constexpr unsigned long long kEngineMagicBefore = 0x5348424e44535032ULL;
 
 template <class WallState, class Archive>
 void wall_fields(WallState& wall, Archive& archive) {
@@ -45,6 +48,8 @@ void Engine<D>::save(std::ostream& out) const {
   put(out, internal_work_);
   put(out, first_step_);
   particle_fields(particles_, writer);
+  put_vector(out, original_);
+  put(out, reorders_);
   put(out, static_cast<unsigned long long>(walls_.size()));
   for (const Wall<D>& wall : walls_) wall_fields(wall, writer);
   put_vector(out, last_acceleration_);
@@ -84,7 +89,8 @@ void Engine<D>::restore(std::istream& in) {
   get(in, magic);
   int dimension = 0;
   get(in, dimension);
-  if (magic != kEngineMagic || dimension != D) {
+  const bool before = magic == kEngineMagicBefore;
+  if ((magic != kEngineMagic && !before) || dimension != D) {
     throw InputError("checkpoint: not an SPH engine checkpoint of dimension " + std::to_string(D));
   }
   get(in, time_);
@@ -95,6 +101,31 @@ void Engine<D>::restore(std::istream& in) {
   const unsigned long long count = particles_.size(), soil = particles_.soil_count;
   particle_fields(particles_, reader, count);
   check_materials();  // a checkpoint of another material table is refused
+  for (std::size_t b = soil; b < count; ++b) {
+    int& image = particles_.mirror[b];
+    if (image >= 0) image = original_[image];  // to the built numbering
+  }
+  if (before) {
+    for (std::size_t k = 0; k < soil; ++k) original_[k] = static_cast<int>(k);
+    reorders_ = 0;
+  } else {
+    get_vector(in, original_, soil);
+    get(in, reorders_);
+  }
+  as_built_current_ = false;
+  // The ghosts' mirror indices, in the built numbering now, to the saved order (a reordered
+  // run's).
+  std::vector<int> slot(soil);
+  for (std::size_t k = 0; k < soil; ++k) {
+    if (original_[k] < 0 || original_[k] >= static_cast<int>(soil)) {
+      throw InputError("checkpoint: a particle's original index is out of range");
+    }
+    slot[original_[k]] = static_cast<int>(k);
+  }
+  for (std::size_t b = soil; b < count; ++b) {
+    int& image = particles_.mirror[b];
+    if (image >= 0) image = slot[image];
+  }
   unsigned long long walls = 0;
   get(in, walls);
   if (walls != walls_.size()) throw InputError("checkpoint: the scene has another set of walls");

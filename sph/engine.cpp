@@ -118,6 +118,7 @@ Engine<D>::Engine(const PhysicsSettings& settings, MaterialTable materials, Part
   particles_.shrink();
   kernel_ = Kernel{settings_.kernel, D, settings_.smoothing_ratio * settings_.spacing};
   search_.configure(kernel_.support(), 0.3 * kernel_.h);
+  search_.keep_cell_order(settings_.reorder_every > 0);
   const double sound_speed = materials_.largest_sound_speed();
   time_step_ = settings_.courant * kernel_.h / sound_speed;  // Eq 3.34
   mechanical_step_ = time_step_;
@@ -157,6 +158,8 @@ Engine<D>::Engine(const PhysicsSettings& settings, MaterialTable materials, Part
   predicted_velocity_ = particles_.velocity;
   predicted_density_ = particles_.density;
   predicted_state_.assign(particles_.state.begin(), particles_.state.begin() + soil);
+  original_.resize(soil);
+  for (std::size_t i = 0; i < soil; ++i) original_[i] = static_cast<int>(i);
   if (settings_.regularisation.mode == terms::RegularisationMode::nonlocal) {
     nonlocal_ = std::make_unique<terms::NonlocalAverage<D>>(
         settings_.regularisation.length, settings_.regularisation.factor, settings_.spacing);
@@ -166,7 +169,7 @@ Engine<D>::Engine(const PhysicsSettings& settings, MaterialTable materials, Part
 template <int D>
 void Engine<D>::rates(const Vec* position, const Vec* velocity, const double* density,
                       const MaterialState* state) {
-  search_.update(particles_.position, particles_.soil_count);
+  rebuilt_ = search_.update(particles_.position, particles_.soil_count);
   context_.position = position;
   context_.velocity = velocity;
   context_.density = density;
@@ -235,7 +238,7 @@ void Engine<D>::advance_state(const MaterialState* before, double dt, MaterialSt
     if (i >= 0) {
       std::ostringstream message;
       message << "sph: the " << materials_.model(particles_.material[i]).name()
-              << " update of particle " << i << " (material " << particles_.material[i]
+              << " update of particle " << original_[i] << " (material " << particles_.material[i]
               << ") did not converge at step " << steps_ << " (t = " << time_ << " s)";
       throw NumericalError(message.str());
     }
@@ -281,6 +284,7 @@ void Engine<D>::move_walls(double dt) {
 
 template <int D>
 void Engine<D>::attach_seepage(std::unique_ptr<terms::Seepage<D>> seepage) {
+  keep_order();
   search_.update(particles_.position, particles_.soil_count);
   seepage->setup(particles_, walls_, search_, kernel_);
   time_step_ = seepage->stable_time_step();
@@ -305,6 +309,32 @@ void Engine<D>::step() {
   }
   ++steps_;
   time_ += time_step_;
+  as_built_current_ = false;
+}
+
+template <int D>
+const Particles<D>& Engine<D>::particles_as_built() const {
+  if (reorders_ == 0) return particles_;
+  if (as_built_current_) return as_built_;
+  const std::size_t soil = particles_.soil_count;
+  as_built_ = particles_;
+  for (std::size_t k = 0; k < soil; ++k) {
+    const int i = original_[k];
+    as_built_.position[i] = particles_.position[k];
+    as_built_.velocity[i] = particles_.velocity[k];
+    as_built_.displacement[i] = particles_.displacement[k];
+    as_built_.mass[i] = particles_.mass[k];
+    as_built_.density[i] = particles_.density[k];
+    as_built_.state[i] = particles_.state[k];
+    as_built_.strain[i] = particles_.strain[k];
+    as_built_.material[i] = particles_.material[k];
+  }
+  for (std::size_t b = soil; b < particles_.size(); ++b) {
+    int& image = as_built_.mirror[b];
+    if (image >= 0) image = original_[image];
+  }
+  as_built_current_ = true;
+  return as_built_;
 }
 
 template <int D>
@@ -359,6 +389,82 @@ void Engine<D>::leap_frog_step() {
   for (std::size_t i = 0; i < soil; ++i) work += work_scratch_[i];
   internal_work_ += work;
   move_walls(dt);
+  if (rebuilt_ && settings_.reorder_every > 0 &&
+      (search_.rebuilds() - 1) % settings_.reorder_every == 0 && can_reorder()) {
+    reorder_by_cell();
+  }
+}
+
+template <int D>
+void Engine<D>::keep_order() {
+  // Arrays by particle index handed in after a reorder would be in the wrong order.
+  if (reorders_ > 0) {
+    throw InputError(
+        "sph: per-particle state was handed to an engine whose particles were "
+        "already reordered (set [sph] reorder_every = 0 for this scene)");
+  }
+  order_kept_ = true;
+}
+
+template <int D>
+bool Engine<D>::can_reorder() const {
+  return !order_kept_ && settings_.integrator == Integrator::leap_frog && !seepage_ && !nonlocal_ &&
+         held_.empty() && suction_.empty() && context_.pore_fluid_pressure.empty();
+}
+
+namespace {
+// array[k] = old[order[k]] over the first order.size() entries; the rest stay in place.
+template <class T>
+void permute(std::vector<T>& array, const std::vector<int>& order) {
+  if (array.size() < order.size()) return;  // not formed yet
+  std::vector<T> old(array.begin(), array.begin() + order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) array[k] = old[order[k]];
+}
+}  // namespace
+
+template <int D>
+void Engine<D>::reorder_by_cell() {
+  // At the end of a step: what the next step reads are the particle arrays, the leap-frog
+  // history, the predicted fields (their internal variables and the wall particles' part are
+  // carried over), each particle's last region and the terms' own arrays; the rates of this
+  // step are permuted too, since outputs after the step show them.
+  const std::vector<int> order = search_.cell_order();  // the old index of each new one
+  const std::size_t soil = particles_.soil_count;
+  if (order.size() != soil) return;
+  std::vector<int> new_index(soil);
+  for (std::size_t k = 0; k < soil; ++k) new_index[order[k]] = static_cast<int>(k);
+  permute(particles_.position, order);
+  permute(particles_.velocity, order);
+  permute(particles_.displacement, order);
+  permute(particles_.mass, order);
+  permute(particles_.density, order);
+  permute(particles_.state, order);
+  permute(particles_.strain, order);
+  permute(particles_.material, order);
+  for (std::size_t b = soil; b < particles_.size(); ++b) {
+    int& image = particles_.mirror[b];
+    if (image >= 0) image = new_index[image];
+  }
+  permute(original_, order);
+  permute(previous_region_, order);
+  permute(last_acceleration_, order);
+  permute(last_density_rate_, order);
+  permute(last_stress_increment_, order);
+  permute(predicted_velocity_, order);
+  permute(predicted_density_, order);
+  permute(predicted_state_, order);
+  permute(context_.acceleration, order);
+  permute(context_.density_rate, order);
+  permute(context_.gradient, order);
+  permute(context_.correction, order);
+  permute(context_.surface_index, order);
+  permute(context_.confining_factor, order);
+  evaluator_->permute(order);
+  std::vector<Vec> reference = search_.reference();
+  permute(reference, order);
+  search_.restore(reference, soil, search_.rebuilds());
+  ++reorders_;
+  as_built_current_ = false;
 }
 
 template <int D>

@@ -46,6 +46,10 @@ struct PhysicsSettings {
   double courant = 0.1;          // C of Eq 3.34
   double density = 0.0;          // reference density (kg/m3)
   Integrator integrator = Integrator::leap_frog;
+  // Soil particles are put in the order of the neighbour search's cells at the first of every
+  // `reorder_every` rebuilds of the pair lists (0: never), so that the pair passes read
+  // neighbours close in memory (docs/sph.md, "Particle order, session 12").
+  long reorder_every = 0;
   terms::StressDivergenceParameters stress_divergence;
   terms::KernelCorrectionParameters kernel_correction;
   terms::ArtificialViscosityParameters artificial_viscosity;
@@ -111,7 +115,10 @@ class Engine {
   const std::vector<Vec>& acceleration() const { return context_.acceleration; }
   const std::vector<double>& density_rate() const { return context_.density_rate; }
   // Sets the velocity of every soil particle (tests, initial conditions).
-  std::vector<Vec>& soil_velocity() { return particles_.velocity; }
+  std::vector<Vec>& soil_velocity() {
+    as_built_current_ = false;
+    return particles_.velocity;
+  }
   // Kinetic energy of the soil, and the work done on it by stresses since the start (J per unit
   // thickness in 2D).
   double kinetic_energy() const;
@@ -120,13 +127,28 @@ class Engine {
   // Shepard-interpolated (Eq 3.21) stress and strain at a fixed point (Mandel).
   bool interpolate(const Vec& where, Vector6& stress, Vector6& strain) const;
   long neighbour_rebuilds() const { return search_.rebuilds(); }
+  // The index each soil particle had in the particles the engine was built with, by its index
+  // now (the identity until a reorder, PhysicsSettings::reorder_every); what is written per
+  // particle is written in the built order through it.
+  const std::vector<int>& original_index() const { return original_; }
+  long reorders() const { return reorders_; }
+  // The particles in the order the engine was built with, for what is written or kept per
+  // particle (frames, CSVs, a stage's carried state, a control point): particles() itself until
+  // the first reorder, then a copy formed at most once a step.
+  const Particles<D>& particles_as_built() const;
+  // The engine keeps its particles in the built order from now on: for a caller that keeps its
+  // own per-particle state by index (the localisation monitor).
+  void keep_order();
   // eps_hat of Eq 5.28 per soil particle at the last constitutive update, when the nonlocal
   // regularisation is on (else empty).
   const std::vector<double>& nonlocal_softening() const { return nonlocal_value_; }
   // Soil particles whose velocity is prescribed: it stays at the value they have when the run
   // starts (their acceleration is zeroed after every rate evaluation). The boundary area of the
   // thesis simple shear test moves this way (Eq 3.78).
-  void hold_velocity(const std::vector<std::size_t>& particles) { held_ = particles; }
+  void hold_velocity(const std::vector<std::size_t>& particles) {
+    keep_order();
+    held_ = particles;
+  }
   // Checkpoint of the whole dynamic state (particles, walls, integrator history, time, neighbour
   // lists), binary and bit for bit: an engine built from the same scene and restored continues
   // exactly as the saved one would have (sph/checkpoint.cpp).
@@ -199,6 +221,12 @@ class Engine {
   // The states the model updates from under the nonlocal regularisation.
   const MaterialState* nonlocal_start(const MaterialState* before);
   void leap_frog_step();
+  // Whether this engine may reorder at all: leap-frog, no seepage stage, no nonlocal average and
+  // no per-particle arrays handed in by a scene (held particles, pressures, suctions).
+  bool can_reorder() const;
+  // Puts the soil particles in the order of the search's last build and rebuilds its lists
+  // from the reordered reference positions (what a restore from a checkpoint builds).
+  void reorder_by_cell();
   void rk4_step();
   void move_walls(double dt);
 
@@ -235,6 +263,12 @@ class Engine {
   std::vector<Vector6> rk_sum_stress_, rk_sum_strain_;
   bool first_step_ = true;
   std::vector<std::size_t> held_;
+  std::vector<int> original_;  // per soil particle (original_index)
+  long reorders_ = 0;
+  bool order_kept_ = false;
+  mutable Particles<D> as_built_;
+  mutable bool as_built_current_ = false;
+  bool rebuilt_ = false;  // the last rate evaluation rebuilt the pair lists
   std::unique_ptr<terms::Seepage<D>> seepage_;
   // The staggered coupling (hydro_mechanics.cpp).
   void hydro_mechanical_step();

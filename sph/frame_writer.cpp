@@ -66,7 +66,7 @@ vtp::Array tensor_field(const std::string& name, const std::vector<Vector6>& man
 template <int D>
 std::string particle_frame(const Engine<D>& engine, const std::vector<std::string>& fields,
                            std::vector<vtp::Array> extra) {
-  const auto& particles = engine.particles();
+  const auto& particles = engine.particles_as_built();
   const std::size_t n = particles.soil_count;
   std::vector<double> points;
   points_of(particles, 0, n, points);

@@ -13,6 +13,7 @@ namespace shearband::sph {
 
 template <int D>
 void Engine<D>::set_pore_fluid_pressure(std::vector<double> pressure) {
+  keep_order();
   if (!pressure.empty() && pressure.size() != particles_.soil_count) {
     throw InputError("sph: expected a pore-fluid pressure for each of the " +
                      std::to_string(particles_.soil_count) + " soil particles, found " +
@@ -23,6 +24,7 @@ void Engine<D>::set_pore_fluid_pressure(std::vector<double> pressure) {
 
 template <int D>
 void Engine<D>::set_suction(std::vector<double> suction) {
+  keep_order();
   if (!suction.empty() && suction.size() != particles_.soil_count) {
     throw InputError("sph: expected a suction for each of the " +
                      std::to_string(particles_.soil_count) + " soil particles, found " +
@@ -68,6 +70,7 @@ bool Engine<D>::relax(long minimum_steps, long maximum_steps, double kinetic_ene
 template <int D>
 void Engine<D>::couple_seepage(std::unique_ptr<terms::Seepage<D>> seepage,
                                const terms::CouplingParameters& coupling) {
+  keep_order();
   if (settings_.integrator != Integrator::leap_frog) {
     throw InputError(
         "sph: the staggered hydro-mechanical scheme relaxes with leap-frog steps: "
@@ -103,6 +106,7 @@ void Engine<D>::relax_to_stage() {
 template <int D>
 void Engine<D>::seep_during_dynamics(std::unique_ptr<terms::Seepage<D>> stage, double maximum_step,
                                      SeepageBoundary boundary) {
+  keep_order();
   if (settings_.integrator != Integrator::leap_frog || coupled_) {
     throw InputError("sph: seepage during a dynamic run needs an uncoupled leap-frog engine");
   }

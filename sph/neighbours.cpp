@@ -64,6 +64,7 @@ void NeighbourSearch<D>::build(const std::vector<Vec>& position, std::size_t soi
   wall_pairs_.clear();
   const std::size_t count = position.size();
   if (count == 0) {
+    cell_order_.clear();
     index_pairs(soil_count);
     return;
   }
@@ -113,6 +114,13 @@ void NeighbourSearch<D>::build(const std::vector<Vec>& position, std::size_t soi
     for (long c = 0; c < total; ++c) cell_start[c + 1] += cell_start[c];
     std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < count; ++i) cell_particles[fill[particle_cell[i]]++] = int(i);
+  }
+  cell_order_.clear();
+  if (keep_cell_order_) {
+    cell_order_.reserve(soil_count);
+    for (const int i : cell_particles) {
+      if (i < static_cast<int>(soil_count)) cell_order_.push_back(i);
+    }
   }
   static const auto stencil = half_stencil<D>();
   const double reach2 = cell * cell;

@@ -44,6 +44,11 @@ class NeighbourSearch {
     if (!reference.empty()) build(reference, soil_count);
     rebuilds_ = rebuilds;
   }
+  // The soil particles in the order of the last build's cells (cells in index order, particles
+  // in index order inside a cell): the order in which the pair list visits them. Kept only when
+  // asked for (4 B a particle between rebuilds); empty otherwise.
+  void keep_cell_order(bool keep) { keep_cell_order_ = keep; }
+  const std::vector<int>& cell_order() const { return cell_order_; }
 
  private:
   void build(const std::vector<Vec>& position, std::size_t soil_count);
@@ -56,6 +61,8 @@ class NeighbourSearch {
   std::vector<Vec> reference_;
   std::vector<Pair> soil_pairs_, wall_pairs_;
   std::vector<int> entry_start_, entries_;
+  std::vector<int> cell_order_;
+  bool keep_cell_order_ = false;
   std::vector<std::vector<Pair>> block_soil_pairs_, block_wall_pairs_;  // per thread
 };
 

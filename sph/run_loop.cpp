@@ -301,6 +301,7 @@ nlohmann::json run_cases(Scene<D>& scene, const RunOptions& options) {
     for (const CaseRecord& record : result.cases) simulated += record.time;
     summary["simulated_time"] = simulated;
     summary["neighbour_rebuilds"] = result.neighbour_rebuilds;
+    summary["particle_reorders"] = result.particle_reorders;
     summary["wall_time"] = result.wall_time;
     summary["cpu_time"] = result.cpu_time;
     // Throughput of this session (after a resume, of the steps run since).
@@ -335,6 +336,7 @@ nlohmann::json run_cases(Scene<D>& scene, const RunOptions& options) {
     result.time = engine ? engine->time() : 0.0;
     if (engine) {
       result.neighbour_rebuilds = engine->neighbour_rebuilds();
+      result.particle_reorders = engine->reorders();
       scene.finish_case(state.case_index, *engine);
     }
     return finish_outputs();
@@ -481,6 +483,7 @@ nlohmann::json run_cases(Scene<D>& scene, const RunOptions& options) {
     done.wall_particles = all - soil;
     state.cases.push_back(done);
     result.neighbour_rebuilds += engine->neighbour_rebuilds();
+    result.particle_reorders += engine->reorders();
     state.time_offset += engine->time() + engine->time_step();  // frame times stay increasing
     engine.reset();
     LoopState between = state;

@@ -36,6 +36,10 @@ PhysicsSettings read_sph_physics(ConfigSection& sph, double density, int dimensi
   return physics;
 }
 
+long read_reorder_every(ConfigSection& sph) {
+  return sph.integer_or("reorder_every", kGeneralReorderEvery, 0, 1L << 30);
+}
+
 double mohr_coulomb_deviatoric_strength(double lateral_stress, double cohesion,
                                         double friction_angle) {
   const double s = std::sin(friction_angle);

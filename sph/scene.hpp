@@ -21,6 +21,11 @@ struct PhysicsSettings;
 // The [sph] keys every scene shares (spacing, kernel, smoothing ratio, Courant number and one key
 // per optional term), with their ranges; `density` is [material] density.
 PhysicsSettings read_sph_physics(ConfigSection& sph, double density, int dimension);
+// `[sph] reorder_every` of the scenes that keep nothing by particle index outside the engine
+// (general, slope, column-collapse): PhysicsSettings::reorder_every, default
+// kGeneralReorderEvery (docs/sph.md, "Particle order, session 12").
+inline constexpr long kGeneralReorderEvery = 10;
+long read_reorder_every(ConfigSection& sph);
 
 struct RunOptions {
   std::string directory = "sph-output";

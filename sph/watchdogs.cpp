@@ -16,7 +16,8 @@ std::string watchdog(const Engine<D>& engine, const Eigen::Matrix<double, D, 1>&
   const auto& particles = engine.particles();
   auto where = [&](std::size_t i) {
     std::ostringstream text;
-    text << std::setprecision(6) << "particle " << i << " at (";
+    // Named in the scene's numbering (a reordered engine keeps its particles in another).
+    text << std::setprecision(6) << "particle " << engine.original_index()[i] << " at (";
     for (int k = 0; k < D; ++k) text << (k ? ", " : "") << particles.position[i][k];
     text << ") m";
     return text.str();

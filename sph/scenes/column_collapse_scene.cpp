@@ -83,6 +83,7 @@ GeneralSpec read_spec(Config& config) {
   SceneHead head = read_scene_head(config, "column-collapse", 2, 2);
   spec.physics = head.physics;
   ConfigSection sph = config.section("sph");
+  spec.physics.reorder_every = read_reorder_every(sph);
   if (!spec.physics.gravity.enabled) {
     sph.fail("gravity", "a collapse needs gravity: expected true, found false");
   }

@@ -316,6 +316,7 @@ GeneralSpec read_spec(Config& config) {
   for (const auto& material : spec.materials) density = std::min(density, material.density);
   ConfigSection sph = config.section("sph");
   spec.physics = read_sph_physics(sph, density, 2);
+  spec.physics.reorder_every = read_reorder_every(sph);
   if (!spec.physics.gravity.enabled) {
     sph.fail("gravity", "the general scene is under gravity: expected true, found false");
   }

@@ -236,7 +236,7 @@ class GeneralScene final : public Scene<2> {
   double duration(int k) const override { return stages_[k].duration; }
   std::vector<std::string> columns() const override { return spec_.history; }
   void measure(int, const Engine<2>& engine, double* out) override {
-    const auto& particles = engine.particles();
+    const auto& particles = engine.particles_as_built();  // control_ is a built index
     const scenes::EnergyBudget energy = scenes::energy_budget(engine);
     const analysis::CollapseMeasures measures = deposit(particles);
     double all[kMeasures];
@@ -262,7 +262,8 @@ class GeneralScene final : public Scene<2> {
   }
   bool case_complete(int k) const override { return k + 1 == cases() && rest_.at_rest(); }
   void finish_case(int k, const Engine<2>& engine) override {
-    const auto& particles = engine.particles();
+    // The next stage's engine is built in the scene's numbering.
+    const auto& particles = engine.particles_as_built();
     const std::size_t soil = particles.soil_count;
     carried_.assign(particles.position.begin(), particles.position.begin() + soil);
     carried_velocity_.assign(particles.velocity.begin(), particles.velocity.begin() + soil);
@@ -462,7 +463,7 @@ class GeneralScene final : public Scene<2> {
     const long every =
         std::max(1L, static_cast<long>(spec_.rest.window / (kRestChecks * engine.time_step())));
     if (engine.steps() % every == 0) {
-      const analysis::CollapseMeasures measures = deposit(engine.particles());
+      const analysis::CollapseMeasures measures = deposit(engine.particles_as_built());
       rest_.observe_deposit(engine.time(), measures.runout, measures.final_height);
     }
   }
@@ -480,7 +481,7 @@ class GeneralScene final : public Scene<2> {
   }
   void write_snapshot(std::size_t k, const Engine<2>& engine) const {
     write_atomically(directory_ + "/" + snapshot_name(k) + ".csv",
-                     snapshot_csv(engine.particles()));
+                     snapshot_csv(engine.particles_as_built()));
   }
   std::string profile_script(const std::string& directory) const {
     // The whole container in x (walls and soil), the soil's top with room above it in y; each

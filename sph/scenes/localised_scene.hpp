@@ -38,7 +38,12 @@ class LocalisedScene final : public Scene<D> {
   int cases() const override { return scene_.cases(); }
   bool numbered_cases() const override { return scene_.numbered_cases(); }
   std::size_t estimated_particles() const override { return scene_.estimated_particles(); }
-  std::unique_ptr<Engine<D>> build(int k) override { return scene_.build(k); }
+  // The monitor keeps its marks and onsets by particle index.
+  std::unique_ptr<Engine<D>> build(int k) override {
+    std::unique_ptr<Engine<D>> engine = scene_.build(k);
+    if (engine) engine->keep_order();
+    return engine;
+  }
   double duration(int k) const override { return scene_.duration(k); }
   void move_boundaries(int k, Engine<D>& engine) override { scene_.move_boundaries(k, engine); }
   std::vector<std::string> columns() const override;

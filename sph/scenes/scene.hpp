@@ -65,6 +65,7 @@ struct LoopResult {
   int case_index = 0;    // the case reached
   std::string watchdog;  // the watchdog that stopped a failed run (watchdogs.hpp), if one did
   long neighbour_rebuilds = 0;
+  long particle_reorders = 0;  // Engine::reorders, summed over the cases
 };
 
 template <int D>

@@ -42,6 +42,10 @@ GeneralSpec read_spec(Config& config) {
     config.section("sph").fail("gravity", "a slope needs gravity: expected true, found false");
   }
   spec.physics.damping.enabled = false;
+  {
+    ConfigSection sph = config.section("sph");
+    spec.physics.reorder_every = read_reorder_every(sph);
+  }
   const geometry::SlopeGeometry g = read_slope_geometry(config, spec.physics);
   spec.description = describe(g);
   ConfigSection loading = config.section_or_empty("loading");

@@ -120,6 +120,11 @@ struct ConfiningBoundary : TermBase<D> {
   void restore(std::istream& in, std::size_t soil) {
     binary::get_vector(in, reference_, this->active ? soil : 0);
   }
+  void permute(const std::vector<int>& order) {
+    if (reference_.size() < order.size()) return;
+    const std::vector<double> old = reference_;
+    for (std::size_t k = 0; k < order.size(); ++k) reference_[k] = old[order[k]];
+  }
 
  private:
   void mark_surface_zone(const RateContext<D>& context, double threshold);

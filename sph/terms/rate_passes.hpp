@@ -19,6 +19,7 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "sph/terms/stress_divergence.hpp"
 #include "sph/terms/term_base.hpp"
@@ -35,6 +36,8 @@ class RateEvaluator {
   virtual void evaluate(RateContext<D>& context) = 0;
   virtual void save(std::ostream& out) const = 0;
   virtual void restore(std::istream& in, std::size_t soil) = 0;
+  // The soil particles were reordered: new index k holds old index order[k].
+  virtual void permute(const std::vector<int>& order) = 0;
 };
 
 // The kernel W and its slope W'(r) / r (grad_i W_ij = slope (r_i - r_j)) in one inline
@@ -105,6 +108,9 @@ class ComposedRates final : public RateEvaluator<D> {
   }
   void restore(std::istream& in, std::size_t soil) override {
     std::apply([&](auto&... term) { (term.restore(in, soil), ...); }, terms_);
+  }
+  void permute(const std::vector<int>& order) override {
+    std::apply([&](auto&... term) { (term.permute(order), ...); }, terms_);
   }
 
  private:

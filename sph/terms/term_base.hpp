@@ -74,6 +74,9 @@ struct TermBase {
   // State that a restored run needs (checkpoints).
   void save(std::ostream&) const {}
   void restore(std::istream&, std::size_t) {}
+  // The soil particles were reordered (new index k holds old index order[k]): the state above
+  // that is kept per particle follows them.
+  void permute(const std::vector<int>&) {}
 };
 
 }  // namespace shearband::sph::terms
