@@ -116,7 +116,15 @@ struct ConfiningBoundary : TermBase<D> {
   void body_forces(RateContext<D>& context);
 
   void save(std::ostream& out) const { binary::put_vector(out, reference_); }
-  void restore(std::istream& in, std::size_t soil) { binary::get_vector(in, reference_, soil); }
+  // An inactive term saved no |l^0|.
+  void restore(std::istream& in, std::size_t soil) {
+    binary::get_vector(in, reference_, this->active ? soil : 0);
+  }
+  void permute(const std::vector<int>& order) {
+    if (reference_.size() < order.size()) return;
+    const std::vector<double> old = reference_;
+    for (std::size_t k = 0; k < order.size(); ++k) reference_[k] = old[order[k]];
+  }
 
  private:
   void mark_surface_zone(const RateContext<D>& context, double threshold);
