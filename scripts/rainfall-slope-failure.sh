@@ -17,7 +17,7 @@ out=${OUT:-$(mktemp -d)}
 mkdir -p "$figures" "$out"
 
 nice -n 19 "$build/bin/test_sph" "rainfall-slope: the face fails*"
-criterion="${TMPDIR:-/tmp}/shearband_test_sph_rainfall_small/factor_of_safety.csv"
+criterion="$build/test-temporary/shearband_test_sph_rainfall_small/factor_of_safety.csv"  # catch_main.cpp
 failure=$(awk -F, 'NR == 2 { print $4 }' "$criterion")
 
 nice -n 19 "$build/bin/shearband" sph examples/sph/rainfall-slope-failure.toml -o "$out/run"

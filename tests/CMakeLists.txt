@@ -12,16 +12,16 @@ function(shearband_test_layer name)
   target_link_libraries(test_${name} PRIVATE ${ARGN} Catch2::Catch2)
   target_compile_definitions(test_${name} PRIVATE
     SHEARBAND_EXECUTABLE="$<TARGET_FILE:shearband>"
-    SHEARBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    SHEARBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SHEARBAND_TEST_TEMPORARY_DIR="${SHEARBAND_TEST_TEMPORARY_DIR}")
   add_dependencies(test_${name} shearband)
   # One thread per test: ctest runs tests side by side on a shared machine, where threads that
   # wait for each other at every loop are slower than one (docs/sph.md, Threads); a test of the
-  # thread count sets it in its scene file. The tests' outputs go to a temporary folder of this
-  # build (TMPDIR, which temp_directory_path reads), so that two builds' test runs at once never
-  # write into each other's folders.
+  # thread count sets it in its scene file. One variable only: catch_discover_tests passes a
+  # list-valued ENVIRONMENT on as separate arguments, so a second variable would be lost (the
+  # tests' temporary folder is set by catch_main.cpp instead).
   catch_discover_tests(test_${name} TEST_PREFIX "${name}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES ENVIRONMENT
-    "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;TMPDIR=${SHEARBAND_TEST_TEMPORARY_DIR}")
+    PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
 
 shearband_test_layer(models shearband_models shearband_pointwise shearband_config)
