@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "app/drive_job.hpp"
@@ -51,9 +52,12 @@ int run_demo(std::ostream& out) {
       Config::from_string(softening ? std::string(kSofteningMaterial) + kSofteningTest
                                     : std::string(kLinearElasticMaterial) + kElasticTest,
                           "demo");
-  char pattern[] = "/tmp/shearband-demo-XXXXXX";
-  if (!mkdtemp(pattern)) {
-    out << "shearband demo: cannot create a temporary folder\n";
+  // Under the temporary folder the environment names (TMPDIR; /tmp by default), so that the
+  // tests' runs of the demo stay in their build's folder.
+  std::string pattern = (std::filesystem::temp_directory_path() / "shearband-demo-XXXXXX").string();
+  if (!mkdtemp(pattern.data())) {
+    out << "shearband demo: cannot create a temporary folder under "
+        << std::filesystem::temp_directory_path().string() << "\n";
     return 1;
   }
   const std::string folder = pattern;
