@@ -8,6 +8,7 @@
 
 #include "core/errors.hpp"
 #include "sph/parallel.hpp"
+#include "sph/particle_io.hpp"
 
 namespace shearband::sph {
 
@@ -312,23 +313,33 @@ void Engine<D>::step() {
   as_built_current_ = false;
 }
 
+namespace {
+// array[k] = old[order[k]] over the first order.size() entries; the rest stay in place.
+template <class T>
+void permute(std::vector<T>& array, const std::vector<int>& order) {
+  if (array.size() < order.size()) return;  // not formed yet
+  std::vector<T> old(array.begin(), array.begin() + order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) array[k] = old[order[k]];
+}
+
+// The soil part of every particle array a restart carries (binary::particle_fields: one list of
+// them for the checkpoint, a reorder and the built numbering).
+template <int D>
+void permute_particles(Particles<D>& particles, const std::vector<int>& order) {
+  auto permuting = [&order](auto& array, unsigned long long) { permute(array, order); };
+  binary::particle_fields(particles, permuting);
+}
+}  // namespace
+
 template <int D>
 const Particles<D>& Engine<D>::particles_as_built() const {
   if (reorders_ == 0) return particles_;
   if (as_built_current_) return as_built_;
   const std::size_t soil = particles_.soil_count;
   as_built_ = particles_;
-  for (std::size_t k = 0; k < soil; ++k) {
-    const int i = original_[k];
-    as_built_.position[i] = particles_.position[k];
-    as_built_.velocity[i] = particles_.velocity[k];
-    as_built_.displacement[i] = particles_.displacement[k];
-    as_built_.mass[i] = particles_.mass[k];
-    as_built_.density[i] = particles_.density[k];
-    as_built_.state[i] = particles_.state[k];
-    as_built_.strain[i] = particles_.strain[k];
-    as_built_.material[i] = particles_.material[k];
-  }
+  std::vector<int> current(soil);  // the index now of each built one
+  for (std::size_t k = 0; k < soil; ++k) current[original_[k]] = static_cast<int>(k);
+  permute_particles(as_built_, current);
   for (std::size_t b = soil; b < particles_.size(); ++b) {
     int& image = as_built_.mirror[b];
     if (image >= 0) image = original_[image];
@@ -412,16 +423,6 @@ bool Engine<D>::can_reorder() const {
          held_.empty() && suction_.empty() && context_.pore_fluid_pressure.empty();
 }
 
-namespace {
-// array[k] = old[order[k]] over the first order.size() entries; the rest stay in place.
-template <class T>
-void permute(std::vector<T>& array, const std::vector<int>& order) {
-  if (array.size() < order.size()) return;  // not formed yet
-  std::vector<T> old(array.begin(), array.begin() + order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) array[k] = old[order[k]];
-}
-}  // namespace
-
 template <int D>
 void Engine<D>::reorder_by_cell() {
   // At the end of a step: what the next step reads are the particle arrays, the leap-frog
@@ -433,14 +434,7 @@ void Engine<D>::reorder_by_cell() {
   if (order.size() != soil) return;
   std::vector<int> new_index(soil);
   for (std::size_t k = 0; k < soil; ++k) new_index[order[k]] = static_cast<int>(k);
-  permute(particles_.position, order);
-  permute(particles_.velocity, order);
-  permute(particles_.displacement, order);
-  permute(particles_.mass, order);
-  permute(particles_.density, order);
-  permute(particles_.state, order);
-  permute(particles_.strain, order);
-  permute(particles_.material, order);
+  permute_particles(particles_, order);
   for (std::size_t b = soil; b < particles_.size(); ++b) {
     int& image = particles_.mirror[b];
     if (image >= 0) image = new_index[image];

@@ -1,6 +1,7 @@
 // The particle arrays a restart needs (positions, velocities, displacements, masses, densities,
 // material states, strains, material indices), written and read in one order: the engine's
-// checkpoint (checkpoint.cpp) and a scene that carries particles from one case to the next.
+// checkpoint (checkpoint.cpp), a scene that carries particles from one case to the next, and
+// the engine's reorder by cell and built numbering (engine.cpp), which move them all.
 #pragma once
 
 #include "sph/binary_io.hpp"
