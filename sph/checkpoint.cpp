@@ -11,9 +11,12 @@
 namespace shearband::sph {
 
 namespace {
-// "SHBNDSP3": the third layout, with the particles' original indices after the material
-// indices (a reordered engine saves its particles in their current order).
-constexpr unsigned long long kEngineMagic = 0x5348424e44535033ULL;
+// "SHBNDSP4": the fourth layout, whose seepage stage ends with its skeleton reference (empty
+// unless it follows its skeleton, terms/seepage.hpp).
+constexpr unsigned long long kEngineMagic = 0x5348424e44535034ULL;
+// "SHBNDSP3", with the particles' original indices after the material indices (a reordered
+// engine saves its particles in their current order), and its stage without the reference.
+constexpr unsigned long long kEngineMagicThree = 0x5348424e44535033ULL;
 // "SHBNDSP2", the layout before: read as a run that never reordered.
 constexpr unsigned long long kEngineMagicBefore = 0x5348424e44535032ULL;
 
@@ -66,6 +69,12 @@ void Engine<D>::save(std::ostream& out) const {
     put_vector(out, relaxed_suction_);
     relaxation_fields(relaxation_, writer);
   }
+  // The volume handover's records, only with it on (a reader's scene has the same
+  // [hydraulics] porosity_update), so that a run without it keeps the layout before the key.
+  if ((coupled_ || seeping_dynamics_) && coupling_.porosity_update) {
+    put_vector(out, handed_volume_);
+    put_vector(out, handed_pore_volume_);
+  }
   if (seeping_dynamics_) {  // seepage during a dynamic run (hydro_mechanics.cpp)
     put_vector(out, seepage_->held());
     put_vector(out, context_.pore_fluid_pressure);
@@ -90,7 +99,8 @@ void Engine<D>::restore(std::istream& in) {
   int dimension = 0;
   get(in, dimension);
   const bool before = magic == kEngineMagicBefore;
-  if ((magic != kEngineMagic && !before) || dimension != D) {
+  const bool without_reference = before || magic == kEngineMagicThree;
+  if ((magic != kEngineMagic && !without_reference) || dimension != D) {
     throw InputError("checkpoint: not an SPH engine checkpoint of dimension " + std::to_string(D));
   }
   get(in, time_);
@@ -140,12 +150,16 @@ void Engine<D>::restore(std::istream& in) {
   long rebuilds = 0;
   get(in, rebuilds);
   search_.restore(reference, particles_.soil_count, rebuilds);
-  if (seepage_) seepage_->restore(in);
+  if (seepage_) seepage_->restore(in, !without_reference);
   if (coupled_) {
     get_vector(in, context_.pore_fluid_pressure);
     get_vector(in, suction_);
     get_vector(in, relaxed_suction_);
     relaxation_fields(relaxation_, reader);
+  }
+  if ((coupled_ || seeping_dynamics_) && coupling_.porosity_update) {
+    get_vector(in, handed_volume_, soil);
+    get_vector(in, handed_pore_volume_, soil);
   }
   if (seeping_dynamics_) {
     std::vector<double> held;

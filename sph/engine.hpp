@@ -182,10 +182,11 @@ class Engine {
   // it advances by that mechanical time, and each particle's Bishop pressure and suction are
   // taken from it for the following mechanical steps.
   using SeepageBoundary = std::function<void(terms::Seepage<D>&)>;
-  // With `water_weight` each hydraulic step's liquid content is weighed into the particles'
-  // masses, as in the relaxations (terms::CouplingParameters::water_weight).
+  // Of `coupling`, water_weight (each hydraulic step's liquid content weighed into the
+  // particles' masses) and porosity_update (the skeleton's volume handed to the stage before each
+  // hydraulic step) apply, as in the relaxations.
   void seep_during_dynamics(std::unique_ptr<terms::Seepage<D>> stage, double maximum_step,
-                            SeepageBoundary boundary, bool water_weight);
+                            SeepageBoundary boundary, const terms::CouplingParameters& coupling);
   // The hydraulic steps taken during the dynamic run, and the current one (s).
   long dynamic_hydraulic_steps() const { return dynamic_hydraulic_steps_; }
   double dynamic_hydraulic_step() const { return hydraulic_step_; }
@@ -283,6 +284,12 @@ class Engine {
   void weigh_solids();
   void weigh_liquid();
   std::vector<double> solid_mass_;  // empty: the particles keep their masses
+  // The skeleton's volume handed to the stage (CouplingParameters::porosity_update): each soil
+  // particle's volume m / rho and the stage's pore volume at the last handover, set from the
+  // current state at attachment; hand_volumes_to_stage adds the skeleton's volume change since.
+  void start_volume_handover();
+  void hand_volumes_to_stage();
+  std::vector<double> handed_volume_, handed_pore_volume_;
   // One mechanical step, and the hydraulic step when its time has come (seep_during_dynamics).
   void dynamic_seepage_step();
   double next_hydraulic_step();

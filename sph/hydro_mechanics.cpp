@@ -80,7 +80,46 @@ void Engine<D>::couple_seepage(std::unique_ptr<terms::Seepage<D>> seepage,
   if (coupling.time_step > 0.0) time_step_ = std::min(time_step_, coupling.time_step);
   coupling_ = coupling;
   coupled_ = true;
+  // The handover first: a stage that starts to follow its skeleton takes its contents again.
+  if (coupling.porosity_update) start_volume_handover();
   if (coupling.water_weight) weigh_solids();
+}
+
+template <int D>
+void Engine<D>::start_volume_handover() {
+  if (!(seepage_->material().skeleton_compressibility > 0.0)) {
+    throw InputError(
+        "sph: [hydraulics] porosity_update needs the fixed-stress storage (a skeleton "
+        "compressibility above 0, fixed_stress_storage = true): without it the handover is the "
+        "drained split, which a saturated particle makes unstable");
+  }
+  seepage_->follow_skeleton();
+  const std::size_t soil = particles_.soil_count;
+  handed_volume_.resize(soil);
+  handed_pore_volume_.resize(soil);
+  for (std::size_t i = 0; i < soil; ++i) {
+    handed_volume_[i] = particles_.mass[i] / particles_.density[i];
+    handed_pore_volume_[i] = seepage_->pore_volume(i);
+  }
+}
+
+template <int D>
+void Engine<D>::hand_volumes_to_stage() {
+  // Between handovers the stage's storage has moved each pore volume with the pressure (the
+  // fixed-stress term, skeleton_pore_factor); the skeleton did what equilibrium asked. The pore
+  // volume handed over is the one handed last plus the skeleton's own change since (the grains
+  // are incompressible, so every change of V is a change of the pores): it replaces the
+  // storage's estimate instead of adding to it. The record is that volume, not the stage's
+  // afterwards, whose pressure (and so its estimate) has moved with the change; the next
+  // handover replaces that estimate too.
+  terms::Seepage<D>& stage = *seepage_;
+  for (std::size_t i = 0; i < handed_volume_.size(); ++i) {
+    const double volume = particles_.mass[i] / particles_.density[i];
+    const double pore_volume = handed_pore_volume_[i] + (volume - handed_volume_[i]);
+    stage.set_pore_volume(i, pore_volume);
+    handed_volume_[i] = volume;
+    handed_pore_volume_[i] = pore_volume;
+  }
 }
 
 template <int D>
@@ -132,11 +171,19 @@ void Engine<D>::relax_to_stage() {
   take_pressures_from_stage();
   relaxed_suction_ = suction_;
   relax(coupling_.minimum_steps, coupling_.maximum_steps, coupling_.kinetic_energy_ratio);
+  if (coupling_.porosity_update) {
+    hand_volumes_to_stage();
+    // The pressures the handover moved, for the outputs and a run-out that starts here; the
+    // suction of the relaxation stays the trigger's reference, so the handover's change counts
+    // towards the next relaxation.
+    take_pressures_from_stage();
+  }
 }
 
 template <int D>
 void Engine<D>::seep_during_dynamics(std::unique_ptr<terms::Seepage<D>> stage, double maximum_step,
-                                     SeepageBoundary boundary, bool water_weight) {
+                                     SeepageBoundary boundary,
+                                     const terms::CouplingParameters& coupling) {
   keep_order();
   if (settings_.integrator != Integrator::leap_frog || coupled_) {
     throw InputError("sph: seepage during a dynamic run needs an uncoupled leap-frog engine");
@@ -145,7 +192,9 @@ void Engine<D>::seep_during_dynamics(std::unique_ptr<terms::Seepage<D>> stage, d
   stage->relink(particles_, walls_, search_, kernel_);
   if (boundary) boundary(*stage);
   seepage_ = std::move(stage);
-  if (water_weight) weigh_solids();
+  coupling_ = coupling;
+  if (coupling.porosity_update) start_volume_handover();
+  if (coupling.water_weight) weigh_solids();
   seepage_boundary_ = std::move(boundary);
   hydraulic_maximum_ = maximum_step;
   hydraulic_step_ = next_hydraulic_step();
@@ -172,6 +221,7 @@ void Engine<D>::dynamic_seepage_step() {
   // those of the last mechanical step, brought up to date if a particle has left their skin).
   search_.update(particles_.position, particles_.soil_count);
   seepage_->relink(particles_, walls_, search_, kernel_);
+  if (coupling_.porosity_update) hand_volumes_to_stage();
   if (seepage_boundary_) seepage_boundary_(*seepage_);
   seepage_->advance(hydraulic_clock_);
   hydraulic_clock_ = 0.0;
@@ -210,9 +260,13 @@ template void Engine<3>::couple_seepage(std::unique_ptr<terms::Seepage<3>>,
 template void Engine<2>::relax_to_stage();
 template void Engine<3>::relax_to_stage();
 template void Engine<2>::seep_during_dynamics(std::unique_ptr<terms::Seepage<2>>, double,
-                                              SeepageBoundary, bool);
+                                              SeepageBoundary, const terms::CouplingParameters&);
 template void Engine<3>::seep_during_dynamics(std::unique_ptr<terms::Seepage<3>>, double,
-                                              SeepageBoundary, bool);
+                                              SeepageBoundary, const terms::CouplingParameters&);
+template void Engine<2>::start_volume_handover();
+template void Engine<3>::start_volume_handover();
+template void Engine<2>::hand_volumes_to_stage();
+template void Engine<3>::hand_volumes_to_stage();
 template void Engine<2>::weigh_solids();
 template void Engine<3>::weigh_solids();
 template void Engine<2>::weigh_liquid();

@@ -71,6 +71,7 @@ class RainScene final : public Scene<2> {
     // Only when on, so that a run without it keeps the checkpoints of the runs before the key.
     if (spec_.runout_seepage) text << " runout_seepage=1 runout_step=" << spec_.runout_time_step;
     if (spec_.coupling.water_weight) text << " water_weight=1";
+    if (spec_.coupling.porosity_update) text << " porosity_update=1";
     return text.str();
   }
   const Model& model() const override { return *spec_.model; }
@@ -135,8 +136,7 @@ class RainScene final : public Scene<2> {
     if (stage) {
       engine->seep_during_dynamics(
           std::move(stage), runout_hydraulic_maximum(),
-          [this](terms::Seepage<2>& stage) { rain_on_open_surface(stage); },
-          spec_.coupling.water_weight);
+          [this](terms::Seepage<2>& stage) { rain_on_open_surface(stage); }, spec_.coupling);
     }
     return engine;
   }
@@ -678,6 +678,13 @@ RainSpec read_rain_spec(Config& config, const std::string& type) {
   spec.runout_seepage = hydraulics.boolean_or("seepage_during_runout", spec.runout_seepage);
   if (spec.coupling.fixed_stress_storage) {
     spec.hydraulic.skeleton_compressibility = 1.0 / model->elastic().bulk;
+  } else if (spec.coupling.porosity_update) {  // the handover needs the fixed-stress storage
+    if (hydraulics.has("porosity_update")) {
+      hydraulics.fail("porosity_update",
+                      "the volume handover needs the fixed-stress storage: expected false with "
+                      "fixed_stress_storage = false, found true");
+    }
+    spec.coupling.porosity_update = false;
   }
 
   ConfigSection loading = config.section_or_empty("loading");

@@ -51,8 +51,16 @@ struct CouplingParameters {
   // follows the wetting (the file's density is the mixture's at the initial state). false: the
   // particles keep the file's density whatever water they take in.
   bool water_weight = true;
+  // The skeleton's volume handed to the flow (Eq 6.29 and the S_r div v_s of Eq 6.46): after
+  // each relaxation, and before each hydraulic step of a dynamic run, every particle's pore
+  // volume becomes the one its skeleton now has, less the change the fixed-stress storage has
+  // already counted since the last handover (the split's second half, docs/sph.md). false: the
+  // flow keeps the porosity of the start, as before 2026-12-22.
+  bool porosity_update = true;
   static CouplingParameters read(ConfigSection& hydraulics) {
     CouplingParameters parameters;
+    parameters.porosity_update =
+        hydraulics.boolean_or("porosity_update", parameters.porosity_update);
     parameters.water_weight = hydraulics.boolean_or("water_weight", parameters.water_weight);
     parameters.fixed_stress_storage =
         hydraulics.boolean_or("fixed_stress_storage", parameters.fixed_stress_storage);

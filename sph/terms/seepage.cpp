@@ -55,38 +55,58 @@ double HydraulicMaterial::storage_modulus() const {
   return 1.0 / (1.0 / liquid_bulk_modulus + skeleton_compressibility / porosity);
 }
 
-double HydraulicMaterial::pore_content(double pressure, double air_pressure) const {
-  return retention.saturation(air_pressure - pressure) *
-         std::exp((pressure - air_pressure) / storage_modulus());
+double HydraulicMaterial::skeleton_pore_factor(double pressure, double reference) const {
+  return std::exp((pressure - reference) * skeleton_compressibility / porosity);
 }
 
-double HydraulicMaterial::pore_content_slope(double pressure, double air_pressure) const {
+double HydraulicMaterial::pore_content(double pressure, double air_pressure,
+                                       double reference) const {
+  const double saturation = retention.saturation(air_pressure - pressure);
+  if (reference == air_pressure) {  // one exponential, as before the reference was a parameter
+    return saturation * std::exp((pressure - air_pressure) / storage_modulus());
+  }
+  return saturation * std::exp((pressure - air_pressure) / liquid_bulk_modulus) *
+         skeleton_pore_factor(pressure, reference);
+}
+
+double HydraulicMaterial::pore_content_slope(double pressure, double air_pressure,
+                                             double reference) const {
   // d/dp [S_r(p_a - p) e] = e (S_r / K - dS_r/ds): the storage n S_r / K_l - C n of Eq 6.51,
   // with the skeleton's S_r / K_dr when K = storage_modulus() includes it.
   const double suction = air_pressure - pressure;
   const double modulus = storage_modulus();
-  const double scale = std::exp((pressure - air_pressure) / modulus);
+  const double scale = reference == air_pressure
+                           ? std::exp((pressure - air_pressure) / modulus)
+                           : std::exp((pressure - air_pressure) / liquid_bulk_modulus) *
+                                 skeleton_pore_factor(pressure, reference);
   return scale *
          (retention.saturation(suction) / modulus - retention.saturation_derivative(suction));
 }
 
-double HydraulicMaterial::pressure_of(double content, double air_pressure, double guess) const {
+double HydraulicMaterial::pressure_of(double content, double air_pressure, double guess,
+                                      double reference) const {
   const double full = retention.saturation_max();
-  if (content >= full) return air_pressure + storage_modulus() * std::log(content / full);
+  if (content >= full) {
+    if (reference == air_pressure) {
+      return air_pressure + storage_modulus() * std::log(content / full);
+    }
+    return storage_modulus() * (std::log(content / full) + air_pressure / liquid_bulk_modulus +
+                                reference * skeleton_compressibility / porosity);
+  }
   // Below saturation the content rises strictly with p on p < p_a: bracket, then Newton with
   // bisection whenever a step leaves the bracket.
   double high = air_pressure, low = std::min(guess, air_pressure);
-  for (int expand = 0; pore_content(low, air_pressure) > content; ++expand) {
+  for (int expand = 0; pore_content(low, air_pressure, reference) > content; ++expand) {
     if (expand > 200) return std::numeric_limits<double>::quiet_NaN();  // drier than Srmin
     high = low;
     low = air_pressure - 2.0 * (air_pressure - low) - 1.0;
   }
   double p = std::clamp(guess, low, high);
   for (int iteration = 0; iteration < 200; ++iteration) {
-    const double residual = pore_content(p, air_pressure) - content;
+    const double residual = pore_content(p, air_pressure, reference) - content;
     if (residual == 0.0) return p;
     (residual > 0.0 ? high : low) = p;
-    const double slope = pore_content_slope(p, air_pressure);
+    const double slope = pore_content_slope(p, air_pressure, reference);
     double next = slope > 0.0 ? p - residual / slope : 0.5 * (low + high);
     if (!(next > low && next < high)) next = 0.5 * (low + high);
     const double tolerance = 1e-13 * std::max(1.0, std::abs(p));
@@ -198,7 +218,7 @@ void Seepage<D>::update_state(std::size_t i) {
   if (!std::isnan(held_[i])) pressure_[i] = held_[i];
   saturation_[i] = material_.retention.saturation(air - pressure_[i]);
   conductivity_[i] = material_.conductivity(saturation_[i], porosity_[i]);
-  content_[i] = volume_[i] * porosity_[i] * material_.pore_content(pressure_[i], air);
+  content_[i] = volume_[i] * porosity_[i] * material_.pore_content(pressure_[i], air, reference(i));
   if (flowing) set_air_state(i);
 }
 
@@ -469,8 +489,9 @@ double Seepage<D>::rates() {
     rate_[i] = volume_[i] * sum;
     inflow_rate_[i] = volume_[i] * inflow;
     if (std::isnan(held_[i]) && coefficient > 0.0) {
-      limit[i] =
-          porosity_[i] * material_.pore_content_slope(pressure_[i], air_pressure_[i]) / coefficient;
+      limit[i] = porosity_[i] *
+                 material_.pore_content_slope(pressure_[i], air_pressure_[i], reference(i)) /
+                 coefficient;
     }
   }
   double smallest = kInfinity;
@@ -547,8 +568,8 @@ void Seepage<D>::advance(double dt) {
       if (!std::isnan(held_[i])) continue;
       const double air = air_pressure_[i];
       content_[i] += h * rate_[i];
-      pressure_[i] =
-          material_.pressure_of(content_[i] / (volume_[i] * porosity_[i]), air, pressure_[i]);
+      pressure_[i] = material_.pressure_of(content_[i] / (volume_[i] * porosity_[i]), air,
+                                           pressure_[i], reference(i));
       saturation_[i] = material_.retention.saturation(air - pressure_[i]);
       conductivity_[i] = material_.conductivity(saturation_[i], porosity_[i]);
     }
@@ -589,8 +610,8 @@ void Seepage<D>::change_volume(std::size_t i, double volume) {
   const bool flowing = parameters_.flowing_air();
   if (std::isnan(held_[i])) {
     const double air = air_pressure_[i];
-    pressure_[i] =
-        material_.pressure_of(content_[i] / (volume_[i] * porosity_[i]), air, pressure_[i]);
+    pressure_[i] = material_.pressure_of(content_[i] / (volume_[i] * porosity_[i]), air,
+                                         pressure_[i], reference(i));
     saturation_[i] = material_.retention.saturation(air - pressure_[i]);
     conductivity_[i] = material_.conductivity(saturation_[i], porosity_[i]);
     if (flowing) {  // the air keeps its mass too: Boyle in the new pore air volume
@@ -609,6 +630,41 @@ void Seepage<D>::change_volume(std::size_t i, double volume) {
     update_state(i);
     inflow_ += content_[i] - before;
     if (flowing) air_inflow_ += air_content_[i] - air_before;
+  }
+}
+
+template <int D>
+void Seepage<D>::follow_skeleton() {
+  if (!reference_.empty()) return;  // a restored stage that follows already
+  reference_ = pressure_;
+  // The contents at the pressures, the skeleton at its reference: a new start, not water that
+  // came in.
+  for (std::size_t i = 0; i < reference_.size(); ++i) update_state(i);
+}
+
+template <int D>
+double Seepage<D>::pore_volume(std::size_t i) const {
+  return volume_[i] * porosity_[i] * material_.skeleton_pore_factor(pressure_[i], reference(i));
+}
+
+template <int D>
+void Seepage<D>::set_pore_volume(std::size_t i, double pore_volume) {
+  if (reference_.empty()) {
+    throw InputError("seepage: set_pore_volume needs a stage that follows its skeleton");
+  }
+  if (!(pore_volume > 0.0)) {
+    throw NumericalError("seepage: soil particle " + std::to_string(i) +
+                         ": the skeleton's volume change closes its pores (pore volume " +
+                         std::to_string(pore_volume) + " m3)");
+  }
+  // The skeleton is at this pressure now: the storage's skeleton term starts again from it, so
+  // the pore volume is V n itself and n the porosity of Eq 6.29.
+  reference_[i] = pressure_[i];
+  change_volume(i, volume_[i] * (1.0 - porosity_[i]) + pore_volume);
+  if (!std::isfinite(pressure_[i])) {
+    throw NumericalError("seepage: soil particle " + std::to_string(i) +
+                         ": its pores grew beyond what its water can fill at the retention "
+                         "curve's driest state");
   }
 }
 
@@ -644,11 +700,19 @@ void Seepage<D>::fields(Self& self, Archive& archive) {
 template <int D>
 void Seepage<D>::save(std::ostream& out) const {
   binary::save_fields(out, *this);
+  binary::put_vector(out, reference_);  // empty unless the stage follows its skeleton
 }
 
 template <int D>
-void Seepage<D>::restore(std::istream& in) {
+void Seepage<D>::restore(std::istream& in, bool with_reference) {
   binary::restore_fields(in, *this);
+  reference_.clear();
+  if (with_reference) binary::get_vector(in, reference_);
+  if (!reference_.empty() && reference_.size() != pressure_.size()) {
+    throw InputError("checkpoint: the seepage stage's skeleton reference has " +
+                     std::to_string(reference_.size()) + " entries, expected " +
+                     std::to_string(pressure_.size()));
+  }
 }
 
 template class Seepage<2>;

@@ -89,12 +89,27 @@ struct HydraulicMaterial {
   // The modulus of the content's pressure dependence: 1 / (1/K_l + 1/(n K_dr)), which makes the
   // saturated storage n S_r / K_l + S_r / K_dr.
   double storage_modulus() const;
-  // S_r exp((p - p_a) / K_l): the liquid content per pore volume, and its slope in p.
-  double pore_content(double pressure, double air_pressure) const;
-  double pore_content_slope(double pressure, double air_pressure) const;
+  // The pore volume the fixed-stress storage gives the skeleton at p, over its pore volume at
+  // the reference pressure the skeleton was at: exp((p - reference) / (n K_dr)), the skeleton's
+  // part of storage_modulus() (1 when rigid).
+  double skeleton_pore_factor(double pressure, double reference) const;
+  // S_r exp((p - p_a) / K_l) times skeleton_pore_factor(p, reference): the liquid content per
+  // pore volume (of the pores at the reference), and its slope in p. The reference is p_a unless
+  // the stage follows its skeleton (Seepage::follow_skeleton).
+  double pore_content(double pressure, double air_pressure, double reference) const;
+  double pore_content(double pressure, double air_pressure) const {
+    return pore_content(pressure, air_pressure, air_pressure);
+  }
+  double pore_content_slope(double pressure, double air_pressure, double reference) const;
+  double pore_content_slope(double pressure, double air_pressure) const {
+    return pore_content_slope(pressure, air_pressure, air_pressure);
+  }
   // The pressure of a content per pore volume (inverse of pore_content; `guess` starts Newton);
   // NaN for a content below the driest state of the curve.
-  double pressure_of(double content, double air_pressure, double guess) const;
+  double pressure_of(double content, double air_pressure, double guess, double reference) const;
+  double pressure_of(double content, double air_pressure, double guess) const {
+    return pressure_of(content, air_pressure, guess, air_pressure);
+  }
   // kappa_l of a saturation and porosity: permeability.law's (Eq 6.56 with the van Genuchten n'
   // of the curve, a constant, or Eq 6.84), with Eq 6.59's void-ratio factor.
   double conductivity(double saturation, double porosity) const;
@@ -186,6 +201,20 @@ class Seepage {
   // the solid volume V (1 - n) is kept (Eq 6.29 integrated) and the pressure follows from the
   // content (the S_r div(u_s') term of Eq 6.39).
   void change_volume(std::size_t i, double volume);
+  // The skeleton's volume handed to the flow (the fixed-stress split's other half, the engine's
+  // CouplingParameters::porosity_update). follow_skeleton: from now on each particle's storage
+  // measures the skeleton's part from the pressure its skeleton was last in equilibrium with
+  // (its reference; before, from p_a), starting at the pressures now, and the contents are taken
+  // again at them (a stage restored as following is left as it is). pore_volume: V n times
+  // skeleton_pore_factor at its pressure, the pores as the flow counts them. set_pore_volume: the
+  // skeleton's pores are `pore_volume` at the pressure the particle has now, which becomes its
+  // reference; V changes at constant liquid mass, the grains' volume kept, so n is Eq 6.29's. A
+  // NumericalError names a particle whose pores would close or hold less water than the curve's
+  // driest state.
+  void follow_skeleton();
+  bool follows_skeleton() const { return !reference_.empty(); }
+  double pore_volume(std::size_t i) const;
+  void set_pore_volume(std::size_t i, double pore_volume);
 
   const std::vector<double>& pressure() const { return pressure_; }
   const std::vector<double>& saturation() const { return saturation_; }
@@ -211,7 +240,8 @@ class Seepage {
   long air_iterations() const { return air_iterations_; }
 
   void save(std::ostream& out) const;
-  void restore(std::istream& in);
+  // `with_reference` false reads a checkpoint of the layout before the skeleton reference.
+  void restore(std::istream& in, bool with_reference = true);
   // The checkpoint's fields, one list for both directions (binary_io.hpp).
   template <class Self, class Archive>
   static void fields(Self& self, Archive& archive);
@@ -263,6 +293,10 @@ class Seepage {
   SeepageParameters parameters_;
   std::vector<WallHydraulics> walls_;
   std::vector<double> pressure_, saturation_, porosity_, conductivity_, content_, volume_;
+  std::vector<double> reference_;  // per soil particle when following the skeleton, else empty
+  double reference(std::size_t i) const {
+    return reference_.empty() ? air_pressure_[i] : reference_[i];
+  }
   std::vector<double> elevation_;
   std::vector<double> held_;          // NaN: free
   std::vector<double> air_pressure_;  // gauge

@@ -216,6 +216,7 @@ TEST_CASE("pore pressure: zero suction reduces to the dry model bit for bit",
     water.permeability.liquid = 1e-6;
     terms::SeepageParameters hydraulics;  // no elevation head: p_l = 0 is steady
     terms::CouplingParameters coupling;
+    coupling.porosity_update = false;  // a rigid skeleton's storage (skeleton_compressibility 0)
     coupling.minimum_steps = 500;
     coupling.maximum_steps = steps;  // the relaxation stops at the dry run's length
     coupling.kinetic_energy_ratio = 1e-30;
@@ -248,6 +249,7 @@ TEST_CASE("pore pressure: a hydrostatic saturated column carries (gamma - gamma_
   terms::SeepageParameters hydraulics;
   hydraulics.elevation_head = true;  // p_l + gamma_w y uniform: the hydrostatic field is steady
   terms::CouplingParameters coupling;
+  coupling.porosity_update = false;  // a rigid skeleton's storage (skeleton_compressibility 0)
   coupling.minimum_steps = 500;
   coupling.maximum_steps = 40000;
   coupling.kinetic_energy_ratio = 1e-6;
@@ -300,6 +302,7 @@ Soaked soak(bool weighed, double suction, double slope, double porosity, double 
   water.liquid_bulk_modulus = bulk;
   terms::SeepageParameters hydraulics;
   terms::CouplingParameters coupling;
+  coupling.porosity_update = false;  // a rigid skeleton's storage (skeleton_compressibility 0)
   coupling.minimum_steps = 500;
   coupling.maximum_steps = 40000;
   coupling.kinetic_energy_ratio = 1e-6;

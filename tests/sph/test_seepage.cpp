@@ -289,6 +289,43 @@ TEST_CASE("seepage: compressing the skeleton raises the liquid pressure (couplin
   }
 }
 
+TEST_CASE("seepage: the skeleton's pore volume handed over replaces the storage's estimate",
+          "[sph][seepage]") {
+  // A saturated particle (p_l = 10 kPa, S_r = 1 on the linear curve) with the fixed-stress
+  // storage 1/K_dr: the stage follows its skeleton from here, so its pores are V n at 10 kPa.
+  Block block = lattice_block(6, 0.05);
+  const std::size_t soil = block.particles.soil_count;
+  const double volume = 0.05 * 0.05, n = 0.3, bulk = 2.15e9, compressibility = 1.0 / 8.0e6;
+  const double p0 = 10e3;
+  HydraulicMaterial material = linear_medium(bulk);
+  material.skeleton_compressibility = compressibility;
+  Seepage<2> seepage(material, parameters(false), std::vector<double>(soil, p0), {});
+  seepage.setup(block.particles, block.walls, block.search, block.kernel);
+  seepage.follow_skeleton();
+  CHECK(seepage.content()[7] == Approx(volume * n * std::exp(p0 / bulk)).epsilon(1e-14));
+  CHECK(seepage.pore_volume(7) == Approx(volume * n).epsilon(1e-14));
+  // The skeleton closes its pores by 1e-5 of them at constant water: the content's closed form
+  // Theta = P' exp(p / K_l) exp((p - p0) / (n K_dr)) at Theta = V n exp(p0 / K_l) gives
+  // p - p0 = -ln(1 - 1e-5) / (1 / K_l + 1 / (n K_dr)).
+  const double closed = volume * n * (1.0 - 1e-5);
+  seepage.set_pore_volume(7, closed);
+  const double rise = -std::log(1.0 - 1e-5) / (1.0 / bulk + compressibility / n);
+  CHECK(seepage.pressure()[7] - p0 == Approx(rise).epsilon(1e-8));
+  CHECK(seepage.content()[7] == Approx(volume * n * std::exp(p0 / bulk)).epsilon(1e-14));
+  // Eq 6.29: the grains keep their volume V (1 - n).
+  CHECK(seepage.porosity()[7] == Approx(closed / (volume * (1.0 - n) + closed)).epsilon(1e-14));
+  // The stage now counts the skeleton's response to that rise (its storage's estimate) ...
+  const double estimate = closed * std::exp(rise * compressibility / n);
+  CHECK(seepage.pore_volume(7) == Approx(estimate).epsilon(1e-8));
+  // ... and a skeleton that did just that leaves the pressure where it is.
+  const double pressure = seepage.pressure()[7];
+  seepage.set_pore_volume(7, seepage.pore_volume(7));
+  CHECK(seepage.pressure()[7] == Approx(pressure).epsilon(1e-12));
+  CHECK(seepage.suction(8) == Approx(-p0).epsilon(1e-14));  // the others untouched
+  // Pores that close are refused, naming the particle.
+  CHECK_THROWS_WITH(seepage.set_pore_volume(9, -1e-6), Catch::Contains("soil particle 9"));
+}
+
 TEST_CASE("seepage: the pressure of a content inverts the retention curve", "[sph][seepage]") {
   HydraulicMaterial material;
   material.retention.law = RetentionCurve::Law::van_genuchten;
