@@ -227,7 +227,7 @@ TEST_CASE("rainfall-slope: the start stands under its suction, rain lowers it fr
 
 TEST_CASE(
     "rainfall-slope: refuses a slope without gravity, snapshots after the rain, water heavier than "
-    "the soil",
+    "the soil, a volume handover without the fixed-stress storage",
     "[sph][scene][unsaturated]") {
   sph::RunOptions options;
   options.directory = testing::output_folder("rainfall_bad");
@@ -241,6 +241,14 @@ TEST_CASE(
   // above n S_r rho_l (0.35 x 0.60 x 1000 = 210 kg/m3 at 800 kPa on Table 6.3's curve).
   CHECK_THROWS_WITH(testing::run_file(kExample, {"material.density=150.0"}, options),
                     Catch::Contains("water_weight"));
+  // The handover without the fixed-stress storage is the drained split (docs/sph.md).
+  CHECK_THROWS_WITH(
+      testing::run_file(
+          kExample, {"hydraulics.fixed_stress_storage=false", "hydraulics.porosity_update=true"},
+          options),
+      Catch::Contains("porosity_update") && Catch::Contains("fixed_stress_storage"));
+  CHECK_THROWS_WITH(testing::run_file(kExample, {"hydraulics.porosity_update=\"maybe\""}, options),
+                    Catch::Contains("porosity_update"));
   CHECK_NOTHROW(
       testing::run_file(kExample,
                         {"material.density=150.0", "hydraulics.water_weight=false",
