@@ -218,14 +218,21 @@ void NeighbourSearch<D>::index_pairs(std::size_t soil_count) {
   for (std::size_t i = 0; i < soil_count; ++i) entry_start_[i + 1] += entry_start_[i];
   entries_.resize(entry_start_[soil_count]);
   entries_.shrink_to_fit();
+  others_.resize(entries_.size());
+  others_.shrink_to_fit();
   std::vector<int> fill(entry_start_.begin(), entry_start_.end() - 1);
   const int soil_pair_count = static_cast<int>(soil_pairs_.size());
   for (int p = 0; p < soil_pair_count; ++p) {
-    entries_[fill[soil_pairs_[p][0]]++] = p;
-    entries_[fill[soil_pairs_[p][1]]++] = ~p;
+    const int first = soil_pairs_[p][0], second = soil_pairs_[p][1];
+    others_[fill[first]] = second;
+    entries_[fill[first]++] = p;
+    others_[fill[second]] = first;
+    entries_[fill[second]++] = ~p;
   }
   for (std::size_t p = 0; p < wall_pairs_.size(); ++p) {
-    entries_[fill[wall_pairs_[p][0]]++] = soil_pair_count + static_cast<int>(p);
+    const int soil = wall_pairs_[p][0];
+    others_[fill[soil]] = wall_pairs_[p][1];
+    entries_[fill[soil]++] = soil_pair_count + static_cast<int>(p);
   }
 }
 

@@ -37,6 +37,10 @@ class NeighbourSearch {
   // second.
   const int* pairs_begin(std::size_t i) const { return entries_.data() + entry_start_[i]; }
   const int* pairs_end(std::size_t i) const { return entries_.data() + entry_start_[i + 1]; }
+  // The other particle of each of those entries (soil or wall), in the same order: the pair
+  // passes read it here rather than through the pair list, a load fewer on the chain from an
+  // entry to the neighbour's fields (4 B an entry).
+  const int* others_begin(std::size_t i) const { return others_.data() + entry_start_[i]; }
   // The positions of the last build, and a rebuild from saved ones (checkpoints): the lists
   // then equal those of the saved search, pair for pair and in the same order.
   const std::vector<Vec>& reference() const { return reference_; }
@@ -60,7 +64,7 @@ class NeighbourSearch {
   long rebuilds_ = 0;
   std::vector<Vec> reference_;
   std::vector<Pair> soil_pairs_, wall_pairs_;
-  std::vector<int> entry_start_, entries_;
+  std::vector<int> entry_start_, entries_, others_;
   std::vector<int> cell_order_;
   bool keep_cell_order_ = false;
   std::vector<std::vector<Pair>> block_soil_pairs_, block_wall_pairs_;  // per thread

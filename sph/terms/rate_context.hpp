@@ -78,10 +78,14 @@ struct RateContext {
   std::vector<Mat> boundary_stress;
   std::vector<Vec> boundary_velocity;
 
-  // The in-plane (2D) or full (3D) stress block of soil particle i that the momentum equation
-  // and the terms read, formed where it is read from the stage's state: an array of it would
-  // be 32 B a particle in 2D, and forming it costs a few multiplications.
-  Mat stress_block(std::size_t i) const {
+  // Per soil particle: the in-plane (2D) or full (3D) stress block that the momentum equation
+  // and the terms read, formed once an evaluation (form_stress_blocks, at the start of the
+  // kinematic pass) from the stage's state. Formed at each pair instead it cost two divisions
+  // by sqrt 2 and a read of the particle's whole state (80 B) on each side of every pair.
+  std::vector<Mat> stress_blocks;
+
+  Mat stress_block(std::size_t i) const { return stress_blocks[i]; }
+  Mat form_stress_block(std::size_t i) const {
     Mat block = tensor_from_mandel(state[i].stress).template topLeftCorner<D, D>();
     if (total_stress && !pore_fluid_pressure.empty()) {
       block.diagonal().array() -= pore_fluid_pressure[i];  // Eq 6.12: sigma = sigma' - p^F

@@ -21,6 +21,10 @@
 #include <utility>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "sph/terms/stress_divergence.hpp"
 #include "sph/terms/term_base.hpp"
 #include "sph/terms/walls.hpp"
@@ -59,7 +63,7 @@ struct PairKernel {
       } else {
         const double t = 2.0 - q;
         value = alpha_sixth * t * t * t;
-        slope = -0.5 * alpha * inverse_h * t * t / r;
+        slope = outer_slope * t * t / r;
       }
     } else {
       const double t = 1.0 - 0.5 * q, t3 = t * t * t;
@@ -67,8 +71,43 @@ struct PairKernel {
       slope = -5.0 * slope_inner * t3;
     }
   }
+#if defined(__SSE2__)
+  // The kernels of two pairs at once, distance in each lane: on each lane the operations of
+  // operator() in its order (so the same bits), with one square root and one division for both
+  // pairs, the pair loop's costliest instructions. Both branches are formed; each lane keeps
+  // its own.
+  void operator()(__m128d distance, __m128d& value, __m128d& slope) const {
+    const __m128d q = _mm_mul_pd(distance, _mm_set1_pd(inverse_h));
+    auto select = [](__m128d mask, __m128d yes, __m128d no) {
+      return _mm_or_pd(_mm_and_pd(mask, yes), _mm_andnot_pd(mask, no));
+    };
+    if (cubic) {
+      const __m128d cube_half = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(0.5), q), q), q);
+      const __m128d inner_value =
+          _mm_mul_pd(_mm_set1_pd(alpha),
+                     _mm_add_pd(_mm_sub_pd(_mm_set1_pd(2.0 / 3.0), _mm_mul_pd(q, q)), cube_half));
+      const __m128d inner_slope = _mm_mul_pd(
+          _mm_set1_pd(slope_inner), _mm_sub_pd(_mm_mul_pd(_mm_set1_pd(1.5), q), _mm_set1_pd(2.0)));
+      const __m128d t = _mm_sub_pd(_mm_set1_pd(2.0), q);
+      const __m128d outer_value =
+          _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(alpha_sixth), t), t), t);
+      const __m128d outer =
+          _mm_div_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(outer_slope), t), t), distance);
+      const __m128d inside = _mm_cmplt_pd(q, _mm_set1_pd(1.0));
+      value = select(inside, inner_value, outer_value);
+      slope = select(inside, inner_slope, outer);
+    } else {
+      const __m128d t = _mm_sub_pd(_mm_set1_pd(1.0), _mm_mul_pd(_mm_set1_pd(0.5), q));
+      const __m128d t3 = _mm_mul_pd(_mm_mul_pd(t, t), t);
+      value = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(alpha), t3), t),
+                         _mm_add_pd(_mm_mul_pd(_mm_set1_pd(2.0), q), _mm_set1_pd(1.0)));
+      slope = _mm_mul_pd(_mm_set1_pd(-5.0 * slope_inner), t3);
+    }
+  }
+#endif
   bool cubic;
   double inverse_h, alpha, alpha_sixth, slope_inner;
+  double outer_slope = -0.5 * alpha * inverse_h;  // the cubic's slope outside q < 1, times r / t^2
 };
 
 template <int D, template <int> class... Terms>
@@ -86,6 +125,7 @@ class ComposedRates final : public RateEvaluator<D> {
 
   void evaluate(RateContext<D>& context) override {
     context.volumes.resize(context.particles->size());  // formed in the kinematic pass
+    context.stress_blocks.resize(context.soil);         // also
     each_active([&](auto& term) { term.begin(context); });
     kinematic_pass(context);
     each_active([&](auto& term) { term.after_kinematics(context); });
@@ -194,16 +234,44 @@ void ComposedRates<D, Terms...>::kinematic_pass(RateContext<D>& context) {
   const double* mass = context.particles->mass.data();
   const double beta_max = context.beta_max;
   const long soil = static_cast<long>(context.soil);
-  // One parallel region for the pass's three loops; the pair kernels do not read the volumes.
+  // One parallel region for the pass's loops; the pair kernels read neither the volumes nor the
+  // stress blocks.
   SHEARBAND_PARALLEL {
     SHEARBAND_FOR_NOWAIT
     for (long i = 0; i < count; ++i) context.volumes[i] = mass[i] / context.density[i];
+    SHEARBAND_FOR_NOWAIT
+    for (long i = 0; i < soil; ++i) context.stress_blocks[i] = context.form_stress_block(i);
     // The kernel of every pair; W = 0 marks a pair outside the support (W > 0 inside it).
-    SHEARBAND_FOR
-    for (long p = 0; p < pair_count; ++p) {
+    auto distance2_of = [&](long p) {
       const auto& pair = p < long(offset) ? soil_pairs[p] : wall_pairs[p - offset];
       const Vec r = position[pair[0]] - position[pair[1]];
-      const double distance2 = r.squaredNorm();
+      return r.squaredNorm();
+    };
+#if defined(__SSE2__)
+    // Two pairs an iteration (PairKernel's two-lane form); a lane outside the support is
+    // cleared as the scalar loop clears it (the comparisons are false on NaN in the same way).
+    const long twos = pair_count / 2;
+    SHEARBAND_FOR_NOWAIT
+    for (long k = 0; k < twos; ++k) {
+      const long p = 2 * k;
+      const __m128d distance2 = _mm_set_pd(distance2_of(p + 1), distance2_of(p));
+      const __m128d kept = _mm_and_pd(_mm_cmpnge_pd(distance2, _mm_set1_pd(support2)),
+                                      _mm_cmpneq_pd(distance2, _mm_setzero_pd()));
+      __m128d value, slope;
+      kernel(_mm_sqrt_pd(distance2), value, slope);
+      alignas(16) double values[2], slopes[2];
+      _mm_store_pd(values, _mm_and_pd(kept, value));
+      _mm_store_pd(slopes, _mm_and_pd(kept, slope));
+      context.set_pair_kernel(p, slopes[0], values[0]);
+      context.set_pair_kernel(p + 1, slopes[1], values[1]);
+    }
+    const long first_single = 2 * twos;
+#else
+    const long first_single = 0;
+#endif
+    SHEARBAND_FOR
+    for (long p = first_single; p < pair_count; ++p) {
+      const double distance2 = distance2_of(p);
       if (distance2 >= support2 || distance2 == 0.0) {
         context.set_pair_kernel(p, 0.0, 0.0);
         continue;
@@ -217,12 +285,14 @@ void ComposedRates<D, Terms...>::kinematic_pass(RateContext<D>& context) {
       Mat gradient = Mat::Zero();
       KinematicSums sums;
       const double volume_self = volumes[self];
-      for (const int* entry = search.pairs_begin(self); entry != search.pairs_end(self); ++entry) {
+      const int* others = search.others_begin(self);
+      for (const int* entry = search.pairs_begin(self); entry != search.pairs_end(self);
+           ++entry, ++others) {
         const int e = *entry;
         if (e < long(offset)) {
           const int p = e >= 0 ? e : ~e;
           if (context.pair_value(p) == 0.0) continue;
-          const int other = e >= 0 ? soil_pairs[p][1] : soil_pairs[p][0];
+          const int other = *others;
           // Seen from the second particle r is negated exactly, and so is grad = slope r.
           const Vec r = position[self] - position[other];
           const Vec grad = context.pair_slope(p) * r;
@@ -241,7 +311,7 @@ void ComposedRates<D, Terms...>::kinematic_pass(RateContext<D>& context) {
           context.pair_beta[p] = 1.0;
           continue;
         }
-        const int a = int(self), b = wall_pairs[p][1];
+        const int a = int(self), b = *others;
         const Wall<D>& wall = context.wall_of(b);
         const Vec r = position[a] - position[b];
         const Vec grad = context.pair_slope(e) * r;
@@ -280,17 +350,18 @@ template <int D, template <int> class... Terms>
 void ComposedRates<D, Terms...>::corrected_pass(RateContext<D>& context) {
   const auto& search = *context.search;
   const auto& soil_pairs = search.soil_pairs();
-  const auto& wall_pairs = search.wall_pairs();
   const long offset = static_cast<long>(soil_pairs.size());
   const long soil = static_cast<long>(context.soil);
   SHEARBAND_FOR
   for (long self = 0; self < soil; ++self) {
     if (!wanted_corrected(context, int(self))) continue;
     CorrectedSums sums;
-    for (const int* entry = search.pairs_begin(self); entry != search.pairs_end(self); ++entry) {
+    const int* others = search.others_begin(self);
+    for (const int* entry = search.pairs_begin(self); entry != search.pairs_end(self);
+         ++entry, ++others) {
       const int e = *entry;
       if (e >= offset) {
-        const int b = wall_pairs[e - offset][1];
+        const int b = *others;
         const Vec corrected = context.correction[self] * context.pair_gradient(e, self, b);
         each_active_with(sums, [&](auto& term, auto& own) {
           term.corrected_wall_pair(context, self, b, corrected, own);
@@ -298,7 +369,7 @@ void ComposedRates<D, Terms...>::corrected_pass(RateContext<D>& context) {
         continue;
       }
       const int p = e >= 0 ? e : ~e;
-      const int other = e >= 0 ? soil_pairs[p][1] : soil_pairs[p][0];
+      const int other = *others;
       const Vec corrected_other = context.correction[other] * context.pair_gradient(p, self, other);
       each_active_with(sums, [&](auto& term, auto& own) {
         term.corrected_pair(context, self, other, corrected_other, own);
@@ -371,7 +442,9 @@ void ComposedRates<D, Terms...>::momentum_pass(RateContext<D>& context) {
     SHEARBAND_FOR
     for (long self = 0; self < soil; ++self) {
       Vec acceleration = Vec::Zero();
-      for (const int* entry = search.pairs_begin(self); entry != search.pairs_end(self); ++entry) {
+      const int* others = search.others_begin(self);
+      for (const int* entry = search.pairs_begin(self); entry != search.pairs_end(self);
+           ++entry, ++others) {
         const int e = *entry;
         if (e >= offset) {
           acceleration += wall_force_[e - offset];
@@ -379,7 +452,7 @@ void ComposedRates<D, Terms...>::momentum_pass(RateContext<D>& context) {
         }
         const bool first = e >= 0;
         const int p = first ? e : ~e;
-        const int other = first ? soil_pairs[p][1] : soil_pairs[p][0];
+        const int other = *others;
         if (first) {
           acceleration += mass[other] * context.pair_cache[p];
         } else if constexpr (Form == DivergenceForm::particle) {
