@@ -18,16 +18,19 @@ namespace {
 template <int D>
 Vector6 strain_increment(const Eigen::Matrix<double, D, D>& gradient, double dt) {
   const Eigen::Matrix<double, D, D> rate = 0.5 * (gradient + gradient.transpose());  // Eq 3.64
-  Vector6 components = Vector6::Zero();
-  components(0) = rate(0, 0) * dt;
-  components(1) = rate(1, 1) * dt;
-  components(5) = rate(0, 1) * dt;
+  // The Mandel weights applied entry by entry (mandel_from_components' products: a weight of 1
+  // changes no bit); through Eigen's comma initialiser of the weights this was 3 % of a step.
+  constexpr double kSqrt2 = 1.41421356237309504880;
+  Vector6 increment = Vector6::Zero();
+  increment(0) = rate(0, 0) * dt;
+  increment(1) = rate(1, 1) * dt;
+  increment(5) = rate(0, 1) * dt * kSqrt2;
   if constexpr (D == 3) {
-    components(2) = rate(2, 2) * dt;
-    components(3) = rate(1, 2) * dt;
-    components(4) = rate(0, 2) * dt;
+    increment(2) = rate(2, 2) * dt;
+    increment(3) = rate(1, 2) * dt * kSqrt2;
+    increment(4) = rate(0, 2) * dt * kSqrt2;
   }
-  return mandel_from_components(components);
+  return increment;
 }
 
 // Jaumann terms of Eq 3.63 over dt: (omega sigma - sigma omega) dt with the spin of Eq 3.65.

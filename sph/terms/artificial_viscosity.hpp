@@ -3,6 +3,9 @@
 // it enters the pair bracket of Eq 3.14 as -Pi_ij I.
 #pragma once
 
+#include <cstdint>
+#include <cstring>
+
 #include "config/config.hpp"
 #include "sph/terms/term_base.hpp"
 #include "sph/terms/walls.hpp"
@@ -49,19 +52,28 @@ struct ArtificialViscosity : TermBase<D> {
     const Vec r = context.position[a] - context.position[b];
     const std::size_t wall_pair = pair.index - context.search->soil_pairs().size();
     const Vec dv = context.velocity[a] - partner_velocity(context, a, b, wall_pair);
-    bracket -= viscous(context, dv, r, 0.5 * (context.density[a] + context.density[b])) *
-               Mat::Identity();
+    bracket -=
+        viscous(context, dv, r, 0.5 * (context.density[a] + context.density[b])) * Mat::Identity();
   }
 
  private:
+  // Formed for every pair and then kept or cleared by a mask: whether a pair approaches is a
+  // coin toss in a flowing soil, and a branch on it was mispredicted at about half the pairs
+  // (the compiler turns a conditional expression back into that branch). The value is the same
+  // bits; a receding pair, or a NaN, gets what it got before (+0 and the value).
   double viscous(const RateContext<D>& context, const Vec& dv, const Vec& r,
                  double rho_mean) const {
     const double approach = dv.dot(r);
-    if (approach >= 0.0) return 0.0;
     const double h = context.kernel.h;
     const double phi = h * approach / (r.squaredNorm() + 0.01 * h * h);
-    return (-parameters_.alpha * context.sound_speed * phi + parameters_.beta * phi * phi) /
-           rho_mean;
+    const double value =
+        (-parameters_.alpha * context.sound_speed * phi + parameters_.beta * phi * phi) / rho_mean;
+    std::uint64_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    bits &= std::uint64_t{0} - std::uint64_t(!(approach >= 0.0));
+    double kept;
+    std::memcpy(&kept, &bits, sizeof kept);
+    return kept;
   }
 
   ArtificialViscosityParameters parameters_;
