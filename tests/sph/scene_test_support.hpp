@@ -1,7 +1,8 @@
 // Shared helpers of the SPH scene tests: a scene run from TOML text into a temporary folder,
 // text replacement with a check that the text was there, and the elastic biaxial specimen
 // (Table 4.1 stiffness, free cap, confining boundary on every particle) the scene and
-// measuring-point tests start from.
+// measuring-point tests start from, and the laterally confined column of the gravity and
+// pore-pressure tests.
 #pragma once
 
 #include <algorithm>
@@ -17,8 +18,25 @@
 
 #include "config/config.hpp"
 #include "sph/scene.hpp"
+#include "sph/scenes/soil_domain.hpp"
 
 namespace shearband::testing {
+
+// A laterally confined column [0, width] x [0, height]: fixed base, rollers on both sides (walls
+// to 1.5 height, so that a column that rises stays between them).
+inline sph::scenes::SoilDomain confined_column(double width, double height) {
+  using sph::geometry::Point;
+  using sph::geometry::WallMode;
+  sph::scenes::SoilDomain domain;
+  domain.regions.push_back(
+      {{Point(0, 0), Point(width, 0), Point(width, height), Point(0, height)}, 0});
+  const double top = 1.5 * height;
+  domain.walls.push_back({{Point(0, 0), Point(width, 0)}, WallMode::no_slip, 0.0, false, "base"});
+  domain.walls.push_back(
+      {{Point(width, 0), Point(width, top)}, WallMode::free_slip, 0.0, false, "right"});
+  domain.walls.push_back({{Point(0, top), Point(0, 0)}, WallMode::free_slip, 0.0, false, "left"});
+  return domain;
+}
 
 inline std::string output_folder(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("shearband_test_sph_" + name)).string();

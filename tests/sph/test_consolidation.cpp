@@ -27,13 +27,13 @@
 #include "config/config.hpp"
 #include "core/tensor.hpp"
 #include "models/model_factory.hpp"
+#include "scene_test_support.hpp"
 #include "sph/scenes/gravity_scene_support.hpp"
 #include "sph/terms/seepage.hpp"
 
 using namespace shearband;
 using namespace shearband::sph;
 using geometry::Point;
-using geometry::WallMode;
 
 namespace {
 
@@ -60,14 +60,7 @@ std::unique_ptr<Engine<2>> saturated_column() {
   ConfigSection integration = config.section_or_empty("integration");
   MaterialTable table;
   table.add(make_model(material, integration), kDensity);
-  scenes::SoilDomain domain;
-  domain.regions.push_back(
-      {{Point(0, 0), Point(kWidth, 0), Point(kWidth, kHeight), Point(0, kHeight)}, 0});
-  const double top = 1.5 * kHeight;
-  domain.walls.push_back({{Point(0, 0), Point(kWidth, 0)}, WallMode::no_slip, 0.0, false, "base"});
-  domain.walls.push_back(
-      {{Point(kWidth, 0), Point(kWidth, top)}, WallMode::free_slip, 0.0, false, "right"});
-  domain.walls.push_back({{Point(0, top), Point(0, 0)}, WallMode::free_slip, 0.0, false, "left"});
+  scenes::SoilDomain domain = testing::confined_column(kWidth, kHeight);
   domain.initial_stress = scenes::InitialStress::none;
   PhysicsSettings physics;
   physics.spacing = kSpacing;

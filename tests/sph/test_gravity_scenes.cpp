@@ -33,19 +33,6 @@ std::unique_ptr<Model> model_from(const std::string& text) {
   return make_model(material, integration);
 }
 
-// A laterally confined column [0, width] x [0, height]: fixed base, rollers on both sides.
-scenes::SoilDomain confined_column(double width, double height) {
-  scenes::SoilDomain domain;
-  domain.regions.push_back(
-      {{Point(0, 0), Point(width, 0), Point(width, height), Point(0, height)}, 0});
-  const double top = 1.5 * height;
-  domain.walls.push_back({{Point(0, 0), Point(width, 0)}, WallMode::no_slip, 0.0, false, "base"});
-  domain.walls.push_back(
-      {{Point(width, 0), Point(width, top)}, WallMode::free_slip, 0.0, false, "right"});
-  domain.walls.push_back({{Point(0, top), Point(0, 0)}, WallMode::free_slip, 0.0, false, "left"});
-  return domain;
-}
-
 PhysicsSettings gravity_settings(double spacing, double density) {
   PhysicsSettings settings;
   settings.spacing = spacing;
@@ -72,7 +59,7 @@ GeostaticResult settle_column(scenes::InitialStress initial, double skip) {
   const auto model = model_from("[material]\nmodel = \"linear-elastic\"\nE = 10.0e6\nnu = 0.3\n");
   PhysicsSettings settings = gravity_settings(dx, density);
   settings.damping.enabled = true;
-  scenes::SoilDomain domain = confined_column(width, height);
+  scenes::SoilDomain domain = testing::confined_column(width, height);
   domain.initial_stress = initial;
   domain.earth_pressure_coefficient = analysis::elastic_earth_pressure_coefficient(poisson);
   auto engine = scenes::make_gravity_engine(
