@@ -217,8 +217,8 @@ TEST_CASE("consolidation: the relaxed skeleton's volume handed to the flow gives
   CHECK(handed.oedometric.heave < 0.05);
   CHECK(handed.bulk.pressure > 0.08);
   // The grains keep their volume: n changes by (1 - n) times the volumetric strain, about
-  // (1 - n) |p_0| / M = 1.0e-3 in the drained top (and the step's last relaxation came after the
-  // last hydraulic step that moved a suction by Delta s, so the volumes are those handed over).
+  // (1 - n) |p_0| / M = 1.0e-3 in the drained top. The skeleton moves only in the relaxations,
+  // each followed by its handover, so the particles' volumes now are the ones handed over.
   CHECK(handed.porosity_change > 0.8 * (1.0 - kPorosity) * kSuction / constrained_modulus());
   CHECK(handed.porosity_error < 1e-6 * handed.porosity_change);
 
