@@ -6,6 +6,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "config/config.hpp"
 #include "sph/terms/term_base.hpp"
 #include "sph/terms/walls.hpp"
@@ -68,12 +72,19 @@ struct ArtificialViscosity : TermBase<D> {
     const double phi = h * approach / (r.squaredNorm() + 0.01 * h * h);
     const double value =
         (-parameters_.alpha * context.sound_speed * phi + parameters_.beta * phi * phi) / rho_mean;
+#if defined(__SSE2__)
+    // The same mask in an SSE register: through an integer register it put two moves between
+    // register files on the pair's chain from the divisions to the force.
+    const __m128d receding = _mm_cmpnge_sd(_mm_set_sd(approach), _mm_setzero_pd());
+    return _mm_cvtsd_f64(_mm_and_pd(receding, _mm_set_sd(value)));
+#else
     std::uint64_t bits;
     std::memcpy(&bits, &value, sizeof bits);
     bits &= std::uint64_t{0} - std::uint64_t(!(approach >= 0.0));
     double kept;
     std::memcpy(&kept, &bits, sizeof kept);
     return kept;
+#endif
   }
 
   ArtificialViscosityParameters parameters_;
